@@ -1,0 +1,16 @@
+//! gearcm: gearbox condition monitoring built on gear physics.
+//!
+//! The modules are the stages of the pipeline and depend on each other in one direction only:
+//!
+//! ```text
+//! geometry -> stiffness -> dynamics -> signal -> spectrum -> features -> baseline -> flags -> report
+//! ```
+//!
+//! `io` (TOML configs, CSV, Parquet, MCAP) and `cli` sit at the edges. Everything inside the
+//! numeric modules is SI (m, kg, s, N, N/m, rad, Hz); configuration files use engineering units
+//! with a unit suffix on each key (`module_mm`, `speed_rpm`).
+
+pub mod cli;
+
+/// The version written into every generated file's metadata.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,1 @@
+//! Integration tests of gearcm, built as one test binary (one module per stage).
