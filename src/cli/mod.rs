@@ -1,16 +1,89 @@
 //! The command-line interface: argument parsing, output formatting and exit codes.
 //!
-//! Exit codes: 0 ok, 1 `compare` found a flag at or above `--fail-on`, 2 an error.
+//! Exit codes: 0 ok, 1 `compare` found a flag at or above `--fail-on`, 2 an error (a one-line
+//! reason on stderr naming the file and the value). With `--json` a command prints exactly one
+//! JSON object on stdout; logs and progress go to stderr.
 
-use clap::Parser;
+mod stiffness;
+mod study;
+
+use clap::{Parser, Subcommand};
 
 /// gearcm: gearbox condition monitoring built on gear physics.
 #[derive(Debug, Parser)]
-#[command(name = "gearcm", version, about)]
-pub struct Cli {}
+#[command(
+    name = "gearcm",
+    version,
+    about = "Gearbox condition monitoring built on gear physics",
+    long_about = "gearcm models the mesh of a spur gear pair (involute geometry with profile shift, \
+rack-generated fillets, relief and crowning, tooth faults) and computes its time-varying mesh \
+stiffness by the potential-energy method.",
+    after_help = "Examples:\n  gearcm stiffness --gear datasets/gears/spur-22-133.toml\n  \
+gearcm stiffness --gear datasets/gears/spur-22-133.toml --pinion-shift 0.3 --out k.csv\n  \
+gearcm stiffness --gear datasets/gears/spur-22-133-cracked.toml --revolution --json\n  \
+gearcm study shift --gear datasets/gears/spur-22-133.toml"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+    /// Print exactly one JSON object on stdout (messages go to stderr).
+    #[arg(long, global = true)]
+    json: bool,
+    /// More log output on stderr (-v info, -vv debug).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Mesh stiffness over one mesh period or one revolution.
+    Stiffness(stiffness::Args),
+    /// Parameter studies that reproduce the source papers' tables.
+    Study(study::Args),
+}
+
+/// An error for the user: the message names the file and the value.
+pub(crate) type CliResult<T> = Result<T, anyhow::Error>;
+
+/// Prints a JSON object on stdout (the one line `--json` promises).
+pub(crate) fn print_json(value: &serde_json::Value) {
+    println!("{value}");
+}
 
 /// Runs the command line and returns the process exit code.
 pub fn main() -> i32 {
-    let _cli = Cli::parse();
-    0
+    let cli = Cli::parse();
+    init_tracing(cli.verbose);
+    let result = match &cli.command {
+        Command::Stiffness(args) => stiffness::run(args, cli.json),
+        Command::Study(args) => study::run(args, cli.json),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            // One line: the chain of contexts, outermost first.
+            let msg = e
+                .chain()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(": ");
+            eprintln!("error: {}", msg.replace('\n', " "));
+            2
+        }
+    }
+}
+
+fn init_tracing(verbose: u8) {
+    let level = match verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_env("GEARCM_LOG")
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .try_init();
 }

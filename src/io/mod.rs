@@ -1,0 +1,6 @@
+//! The edges of gearcm: configuration files, tables and logs. Only this module (and `cli`)
+//! touch file formats; the numeric modules see plain SI types.
+
+pub mod atomic;
+pub mod config;
+pub mod table;
