@@ -1,1 +1,2 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
+mod mcap_io;
