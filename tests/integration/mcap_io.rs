@@ -904,10 +904,13 @@ fn python_reader_reads_gearcm_log() {
     writer.finish().unwrap();
 
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/python/read_mcap.py");
+    let proto = concat!(env!("CARGO_MANIFEST_DIR"), "/src/io/gearcm.proto");
     let output = Command::new(&python)
         .arg(script)
         .arg(&path)
         .arg("--samples")
+        .arg("--proto")
+        .arg(proto)
         .output()
         .unwrap_or_else(|e| panic!("cannot run {python}: {e}"));
     assert!(
@@ -922,6 +925,11 @@ fn python_reader_reads_gearcm_log() {
     assert_eq!(seen["summary_crc"]["present"], true);
     assert_eq!(seen["summary_crc"]["matches"], true);
     assert!(seen["records_streamed"].as_u64().unwrap() > 0);
+    // protoc (from grpcio-tools) compiles src/io/gearcm.proto to the very descriptor set the
+    // log carries as its schema data, which gearcm builds by hand.
+    assert_eq!(seen["proto"]["schemas"], 1);
+    assert_eq!(seen["proto"]["equal"], true);
+    assert_eq!(seen["proto"]["bytes_equal"], true);
     let meta = &seen["metadata"]["gearcm"];
     assert_eq!(meta["label"], "spall");
     assert_eq!(meta["seed"], "1234");
@@ -1016,4 +1024,82 @@ fn atomic_file_commits_or_leaves_nothing() {
     assert!(matches!(error, AtomicError::Create { .. }));
     assert!(error.to_string().contains("no-such-folder"));
     assert_eq!(files_in(&dir), ["out.json"]);
+}
+
+/// Peak resident memory of this process so far, in bytes (`VmHWM` of `/proc/self/status`).
+fn peak_rss_bytes() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    let kib: u64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    kib * 1024
+}
+
+/// Opt-in, because it writes and reads a 1.08 GB file (12 s here): set
+/// `GEARCM_BIG_TEST=1` and run it alone, so that the peak memory is this test's:
+/// `GEARCM_BIG_TEST=1 cargo test --test integration mcap_io::one_gigabyte -- --nocapture`.
+/// Linux only (it reads `/proc/self/status`).
+#[test]
+fn one_gigabyte_log_streams_in_bounded_memory() {
+    if std::env::var_os("GEARCM_BIG_TEST").is_none() {
+        eprintln!("skipping one_gigabyte_log_streams_in_bounded_memory: set GEARCM_BIG_TEST=1");
+        return;
+    }
+    let dir = test_dir("one_gigabyte");
+    let path = dir.join("big.mcap");
+    // 4 channels of 2^26 samples: 268,435,456 f32 = 1,073,741,824 bytes of samples, random so
+    // that lz4 cannot shrink them and the file is as large.
+    let channels = 4;
+    let per_channel = 1_usize << 26;
+    let piece = 1 << 16;
+    let mut writer = LogWriter::create(&path, &metadata(), LogWriterOptions::default()).unwrap();
+    let handles: Vec<_> = (0..channels)
+        .map(|c| {
+            writer
+                .add_channel(&format!("/vibration/s{c}"), "m/s^2", 51_200.0)
+                .unwrap()
+        })
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut buffer = vec![0.0_f32; piece];
+    // Order-independent fingerprint of everything written: wrapping sum of the f32 bit patterns.
+    let mut written_sum = 0_u64;
+    for _ in 0..per_channel / piece {
+        for &handle in &handles {
+            for value in buffer.iter_mut() {
+                *value = rng.random::<f32>();
+                written_sum = written_sum.wrapping_add(u64::from(value.to_bits()));
+            }
+            writer.write_samples(handle, &buffer).unwrap();
+        }
+    }
+    writer.finish().unwrap();
+    let file_bytes = std::fs::metadata(&path).unwrap().len();
+    let after_write = peak_rss_bytes();
+
+    let reader = LogReader::open(&path).unwrap();
+    let mut read_samples = 0_u64;
+    let mut read_sum = 0_u64;
+    for block in reader.blocks().unwrap() {
+        let block = block.unwrap();
+        read_samples += block.samples.len() as u64;
+        for value in &block.samples {
+            read_sum = read_sum.wrapping_add(u64::from(value.to_bits()));
+        }
+    }
+    let after_read = peak_rss_bytes();
+    std::fs::remove_file(&path).unwrap();
+    eprintln!(
+        "file {file_bytes} bytes; peak RSS after writing {after_write} bytes, after reading {after_read} bytes"
+    );
+    assert!(file_bytes > 1_000_000_000);
+    assert_eq!(read_samples, (channels * per_channel) as u64);
+    assert_eq!(read_sum, written_sum);
+    // Bound: the writer holds 4 · (4,096 + 1,024) samples, the mcap crate's chunk state and
+    // 256 KiB of write buffer; the reader one decompressed chunk (~1 MiB) and one message; the
+    // test binary itself starts at about 10 MB. 128 MiB leaves room for the allocator and is an
+    // eighth of the file: a reader or writer that kept the log in memory would exceed it.
+    assert!(
+        after_read < 128 * 1024 * 1024,
+        "peak RSS {after_read} bytes"
+    );
 }

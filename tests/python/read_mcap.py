@@ -8,7 +8,7 @@ gearcm's own code is used here.
 
 Usage (the integration test `mcap_io::python_reader_reads_gearcm_log` runs exactly this):
 
-    $GEARCM_PYTHON tests/python/read_mcap.py LOG.mcap [--samples]
+    $GEARCM_PYTHON tests/python/read_mcap.py LOG.mcap [--samples] [--proto src/io/gearcm.proto]
 
 Checks done while reading (any failure raises, so the script exits non-zero):
 - a seeking reader with CRC validation decodes every message through the schema's descriptor;
@@ -18,14 +18,21 @@ Checks done while reading (any failure raises, so the script exits non-zero):
 - each decoded message, serialized again by the protobuf runtime, gives the bytes in the file
   (so the samples are packed, as proto3 requires).
 
+With `--proto FILE`, the .proto text is compiled by `protoc` (the one shipped in the PyPI package
+`grpcio-tools`) into a FileDescriptorSet, which is compared with the schema data of the log:
+`proto.equal` says whether the two descriptor sets are equal as protobuf messages, and
+`proto.bytes_equal` whether they are equal byte for byte.
+
 Output: one JSON object with the header, metadata records, chunk compressions, and per topic
 the schema, channel metadata, block lengths, first sample indices, log times, and with
 `--samples` the samples as IEEE-754 float32 bit patterns (exact).
 """
 
 import json
+import os
 import struct
 import sys
+import tempfile
 import zlib
 
 from mcap.reader import make_reader
@@ -51,11 +58,31 @@ def summary_crc_ok(path):
     return {"present": True, "stored": stored, "matches": stored == computed}
 
 
+def compile_proto(proto_path):
+    """The FileDescriptorSet that protoc makes of a .proto file, serialized."""
+    from grpc_tools import protoc
+
+    folder, name = os.path.split(os.path.abspath(proto_path))
+    with tempfile.TemporaryDirectory() as out:
+        target = os.path.join(out, "set.pb")
+        status = protoc.main(["protoc", f"-I{folder}", f"--descriptor_set_out={target}", name])
+        if status != 0:
+            raise SystemExit(f"protoc failed on {proto_path} with status {status}")
+        with open(target, "rb") as f:
+            return f.read()
+
+
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    want_samples = "--samples" in sys.argv[1:]
+    argv = sys.argv[1:]
+    proto_path = None
+    if "--proto" in argv:
+        at = argv.index("--proto")
+        proto_path = argv[at + 1]
+        del argv[at : at + 2]
+    args = [a for a in argv if not a.startswith("--")]
+    want_samples = "--samples" in argv
     if len(args) != 1:
-        sys.exit("usage: read_mcap.py LOG.mcap [--samples]")
+        sys.exit("usage: read_mcap.py LOG.mcap [--samples] [--proto FILE.proto]")
     path = args[0]
 
     topics = {}
@@ -110,6 +137,21 @@ def main():
     with open(path, "rb") as f:
         records = sum(1 for _ in StreamReader(f, validate_crcs=True).records)
 
+    proto = None
+    if proto_path is not None:
+        from google.protobuf.descriptor_pb2 import FileDescriptorSet
+
+        compiled = compile_proto(proto_path)
+        datas = [sc.data for sc in summary.schemas.values() if sc.name == "gearcm.VibrationBlock"]
+        proto = {
+            "schemas": len(datas),
+            "equal": all(
+                FileDescriptorSet.FromString(d) == FileDescriptorSet.FromString(compiled)
+                for d in datas
+            ),
+            "bytes_equal": all(d == compiled for d in datas),
+        }
+
     stats = summary.statistics
     out = {
         "profile": header.profile,
@@ -120,6 +162,7 @@ def main():
         "message_count": stats.message_count if stats else None,
         "records_streamed": records,
         "summary_crc": summary_crc_ok(path),
+        "proto": proto,
         "topics": topics,
     }
     json.dump(out, sys.stdout)
