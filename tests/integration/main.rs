@@ -2,5 +2,6 @@
 
 mod cli;
 mod geometry;
+mod mcap_io;
 mod stiffness;
 mod tolerance;
