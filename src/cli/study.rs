@@ -14,7 +14,9 @@ use super::stiffness::DEFAULT_LINE_LOAD_N_PER_M;
 
 /// Arguments of `gearcm study`.
 #[derive(Debug, clap::Args)]
-#[command(after_help = "Example:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml")]
+#[command(
+    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso"
+)]
 pub struct Args {
     /// Which study.
     #[arg(value_enum)]
@@ -32,6 +34,8 @@ pub struct Args {
 pub enum Study {
     /// Pinion shift -0.5..0.5 and the compound groups of seed 000 Table 4.
     Shift,
+    /// The ISO 6336-1 Method B cross-check panel (mean and single-pair maximum).
+    Iso,
 }
 
 /// One case of the study and seed 000's published values (mean x1e9 N/m, std x1e8 N/m).
@@ -150,7 +154,9 @@ const CASES: &[Case] = &[
 ];
 
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
-    let Study::Shift = args.study;
+    if let Study::Iso = args.study {
+        return iso_panel(args, json_out);
+    }
     let base = load_gear_file(&args.gear)?.spec;
     let mut rows = Vec::new();
     for case in CASES {
@@ -237,6 +243,56 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         if status != "ok" {
             println!("\n{}: {}", r["case"].as_str().unwrap_or(""), status);
         }
+    }
+    Ok(0)
+}
+
+fn iso_panel(args: &Args, json_out: bool) -> CliResult<i32> {
+    let mut rows = Vec::new();
+    for spec in crate::geometry::examples::iso_panel() {
+        let (pair, _) = PairGeometry::new(spec.clone())?;
+        let iso = iso6336::method_b(&pair);
+        let e = pair.contact_ratio;
+        let model = MeshModel::new(pair, Quadrature::default());
+        let mean = model
+            .mesh_cycle(
+                args.positions,
+                DEFAULT_LINE_LOAD_N_PER_M * spec.face_width_m,
+            )?
+            .summary()
+            .mean_n_per_m;
+        let single = model
+            .single_pair_curve(401)
+            .iter()
+            .map(|p| p.stiffness_n_per_m)
+            .fold(0.0, f64::max);
+        rows.push(json!({
+            "pair": spec.name, "contact_ratio": e,
+            "mean_n_per_m": mean, "iso6336_mesh_n_per_m": iso.mesh_n_per_m,
+            "single_max_n_per_m": single, "iso6336_single_n_per_m": iso.single_n_per_m,
+        }));
+    }
+    if json_out {
+        print_json(&json!({ "rows": rows }));
+        return Ok(0);
+    }
+    println!(
+        "| pair | e_a | mean (1e9 N/m) | ISO c_ga b | mean/ISO | single max (1e9 N/m) | ISO c' b | single/ISO |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in &rows {
+        let g = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "| {} | {:.3} | {:.4} | {:.4} | {:.3} | {:.4} | {:.4} | {:.3} |",
+            r["pair"].as_str().unwrap_or(""),
+            g("contact_ratio"),
+            g("mean_n_per_m") / 1e9,
+            g("iso6336_mesh_n_per_m") / 1e9,
+            g("mean_n_per_m") / g("iso6336_mesh_n_per_m"),
+            g("single_max_n_per_m") / 1e9,
+            g("iso6336_single_n_per_m") / 1e9,
+            g("single_max_n_per_m") / g("iso6336_single_n_per_m"),
+        );
     }
     Ok(0)
 }

@@ -197,17 +197,15 @@ pub enum GeometryError {
     },
     /// The mate's tip reaches below the start of this gear's involute.
     #[error(
-        "tip interference: the {mate} tip meets the {member} flank at radius {contact_radius_mm:.3} mm, below where its involute starts ({form_radius_mm:.3} mm); raise the {member} shift or lower the {mate} addendum"
+        "tip interference: the {mate} tip {detail}; raise the {member} shift or lower the {mate} addendum"
     )]
     TipInterference {
         /// The gear whose flank is hit.
         member: Member,
         /// The other gear.
         mate: Member,
-        /// Radius at which the mate's tip meets the flank (mm).
-        contact_radius_mm: f64,
-        /// Form radius where the involute starts (mm).
-        form_radius_mm: f64,
+        /// Where it meets the flank, with values.
+        detail: String,
     },
     /// Mass or inertia cannot belong to a body of this geometry and density.
     #[error("{member} {what}")]
@@ -468,16 +466,27 @@ impl PairGeometry {
             (Member::Gear, Member::Pinion, &gear, g_len - s_end),
         ] {
             let contact_radius = (roll.max(0.0).powi(2) + geo.base_radius_m.powi(2)).sqrt();
-            if roll < 0.0 || contact_radius < geo.profile.form_radius_m * (1.0 - 1e-12) {
+            let form = geo.profile.form_radius_m;
+            if roll < 0.0 {
                 return Err(GeometryError::TipInterference {
                     member,
                     mate,
-                    contact_radius_mm: if roll < 0.0 {
-                        geo.base_radius_m * 1e3
-                    } else {
-                        contact_radius * 1e3
-                    },
-                    form_radius_mm: geo.profile.form_radius_m * 1e3,
+                    detail: format!(
+                        "circle cuts the line of action {:.3} mm beyond the {member}'s base tangent point, where no involute exists (contact ratio {:.3} by the formula alone)",
+                        -roll * 1e3,
+                        (s_end - s_start) / p_b
+                    ),
+                });
+            }
+            if contact_radius < form * (1.0 - 1e-12) {
+                return Err(GeometryError::TipInterference {
+                    member,
+                    mate,
+                    detail: format!(
+                        "meets the {member} flank at radius {:.3} mm, below where its involute starts ({:.3} mm)",
+                        contact_radius * 1e3,
+                        form * 1e3
+                    ),
                 });
             }
         }
@@ -835,7 +844,9 @@ pub mod examples {
         let bore =
             |z: u32, x: f64| module_mm * (z as f64 / 2.0 - (addendum_coeff + 0.25 - x)) / 3.0;
         PairSpec {
-            name: format!("spur {z1}/{z2} m {module_mm} b {face_width_mm}"),
+            name: format!(
+                "spur {z1}/{z2} m {module_mm} b {face_width_mm} h_a* {addendum_coeff} x {x1}/{x2}"
+            ),
             module_m: m,
             pressure_angle_rad: rad_from_deg(20.0),
             face_width_m: face_width_mm * 1e-3,
@@ -848,6 +859,26 @@ pub mod examples {
             gear: steel(z2, x2, bore(z2, x2)),
             faults: Vec::new(),
         }
+    }
+
+    /// The cross-check panel against ISO 6336 (different tooth counts, modules, addenda and
+    /// shifts; steel, solid bodies): 19/48 m 3.2 b 16 (the cracked-tooth pair of Wu, Zuo and
+    /// Parey 2008), the seed 000 pair, 25/25, 40/40, 17/38, 30/90, a high-contact-ratio 40/60
+    /// (h_a* 1.35, e_a 2.28), 16/24 m 4.5 (FZG size) with x1 0.3, 28/56 with x 0.5/0.5 and 22/60
+    /// with x 0.3/-0.3.
+    pub fn iso_panel() -> Vec<PairSpec> {
+        vec![
+            steel_pair(19, 48, 3.2, 16.0, 0.0, 0.0, 1.0),
+            seed_000_pair(),
+            steel_pair(25, 25, 4.0, 20.0, 0.0, 0.0, 1.0),
+            steel_pair(40, 40, 2.0, 20.0, 0.0, 0.0, 1.0),
+            steel_pair(17, 38, 3.0, 20.0, 0.0, 0.0, 1.0),
+            steel_pair(30, 90, 4.0, 30.0, 0.0, 0.0, 1.0),
+            steel_pair(40, 60, 2.5, 25.0, 0.0, 0.0, 1.35),
+            steel_pair(16, 24, 4.5, 14.0, 0.3, 0.0, 1.0),
+            steel_pair(28, 56, 3.0, 20.0, 0.5, 0.5, 1.0),
+            steel_pair(22, 60, 3.0, 20.0, 0.3, -0.3, 1.0),
+        ]
     }
 
     /// Seed 000 Table 1: z 22/133, m 5 mm, b 70 mm, h_a* 1.1, c* 0.25, 20 deg, steel; bore

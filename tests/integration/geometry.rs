@@ -314,3 +314,28 @@ fn gear_files_are_parsed_and_checked() {
         .to_string();
     assert!(e.contains("fault[0].depth_mm"), "{e}");
 }
+
+#[test]
+fn fzg_type_c_geometry_matches_its_published_dimensions() {
+    // FZG type C test gears (ISO 14635-1): a_w = 91.5 mm, tip diameters 82.46 and 118.36 mm
+    // (published to 0.01 mm, hence the 5 um tolerance on radii).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = root.join("datasets/gears/fzg-c-16-24.toml");
+    let spec = parse_gear_file(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    let p = build(spec);
+    assert!(
+        (p.centre_distance_m - 0.0915).abs() < 5e-6,
+        "{}",
+        p.centre_distance_m
+    );
+    assert!(
+        (2.0 * p.pinion.tip_radius_m - 0.08246).abs() < 1e-5,
+        "{}",
+        p.pinion.tip_radius_m
+    );
+    assert!(
+        (2.0 * p.gear.tip_radius_m - 0.11836).abs() < 1e-5,
+        "{}",
+        p.gear.tip_radius_m
+    );
+}

@@ -113,29 +113,12 @@ fn iso6336_reproduces_the_published_seed_values() {
     assert!((iso6336::method_b(&p).mesh_n_per_m - 1.50e9).abs() < 0.5e7);
 }
 
-/// Panel of pairs with different tooth counts, modules and addenda (steel, bores at a third
-/// of the root radius: solid bodies as ISO's C_R = 1 assumes).
-fn panel() -> Vec<PairSpec> {
-    vec![
-        steel_pair(19, 48, 3.2, 16.0, 0.0, 0.0, 1.0),
-        seed_000_pair(),
-        steel_pair(25, 25, 4.0, 20.0, 0.0, 0.0, 1.0),
-        steel_pair(40, 40, 2.0, 20.0, 0.0, 0.0, 1.0),
-        steel_pair(17, 38, 3.0, 20.0, 0.0, 0.0, 1.0),
-        steel_pair(30, 90, 4.0, 30.0, 0.0, 0.0, 1.0),
-        steel_pair(40, 60, 2.5, 25.0, 0.0, 0.0, 1.35),
-        steel_pair(16, 24, 4.5, 14.0, 0.3, 0.0, 1.0),
-        steel_pair(28, 56, 3.0, 20.0, 0.5, 0.5, 1.0),
-        steel_pair(22, 60, 3.0, 20.0, 0.3, -0.3, 1.0),
-    ]
-}
-
 #[test]
 fn mean_and_single_stiffness_lie_within_the_iso_band() {
     // ISO 6336-1 Method B (REFERENCES.md section 3) is a cross-check, not an oracle:
     // potential-energy means run 0-30 % below c_ga in published comparisons, so the band is
     // -30 % / +10 % for the mean against c_ga b and for the single-pair maximum against c' b.
-    for spec in panel() {
+    for spec in gearcm::geometry::examples::iso_panel() {
         let m = model(spec.clone());
         let iso = iso6336::method_b(m.geometry());
         let mean = m
