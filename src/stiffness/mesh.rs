@@ -472,7 +472,7 @@ impl MeshModel {
     /// Mesh stiffness over one mesh period at `positions` equally spaced pinion angles, teeth
     /// of engagement 0 onward (faults on other teeth do not show: use [`Self::revolution`]).
     pub fn mesh_cycle(&self, positions: usize, load_n: f64) -> Result<MeshCurve, StiffnessError> {
-        self.curve(positions, 1, load_n)
+        self.curve_over(positions, 1, load_n)
     }
 
     /// Mesh stiffness over one revolution of `member` at `positions_per_period` positions per
@@ -484,10 +484,11 @@ impl MeshModel {
         load_n: f64,
     ) -> Result<MeshCurve, StiffnessError> {
         let periods = self.geometry.member(member).teeth as usize;
-        self.curve(positions_per_period, periods, load_n)
+        self.curve_over(positions_per_period, periods, load_n)
     }
 
-    fn curve(
+    /// Mesh stiffness over `periods` mesh periods from engagement 0.
+    pub fn curve_over(
         &self,
         positions_per_period: usize,
         periods: usize,

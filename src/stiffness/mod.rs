@@ -23,9 +23,11 @@
 
 pub mod iso6336;
 pub mod mesh;
+pub mod table;
 pub mod tooth;
 
 pub use mesh::{MeshCurve, MeshModel, MeshPoint, MeshSummary, PairState};
+pub use table::{MeshTable, TableRow};
 pub use tooth::{Quadrature, Section, ToothCompliance, ToothTable};
 
 /// Why a stiffness computation cannot be done.

@@ -485,3 +485,29 @@ fn missing_spalled_and_broken_teeth_act_where_they_are() {
         }
     }
 }
+
+#[test]
+fn mesh_table_interpolates_the_model_and_repeats_with_the_fault() {
+    // The table is the model sampled on a grid: at grid points it returns the model's value,
+    // and with a pinion fault it repeats once per pinion revolution (22 mesh periods).
+    use gearcm::stiffness::MeshTable;
+    let spec = with_fault(
+        seed_000_pair(),
+        FaultKind::RootCrack {
+            depth_m: 2e-3,
+            angle_rad: rad_from_deg(45.0),
+        },
+    );
+    let m = model(spec.clone());
+    let t = MeshTable::new(&m, 64, load(&spec)).unwrap();
+    assert_eq!(t.len(), 64 * 22);
+    let period = 2.0 * std::f64::consts::PI / 22.0;
+    assert!((t.period_rad() - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+    for i in [0usize, 5, 100, 700] {
+        let theta = period * i as f64 / 64.0;
+        let direct = m.point(theta, load(&spec)).stiffness_n_per_m;
+        assert!((t.at(theta).stiffness_n_per_m / direct - 1.0).abs() < 1e-9);
+        let again = t.at(theta + 2.0 * std::f64::consts::PI).stiffness_n_per_m;
+        assert!((again / direct - 1.0).abs() < 1e-9);
+    }
+}
