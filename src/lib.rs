@@ -13,6 +13,8 @@
 pub mod cli;
 pub mod geometry;
 pub mod stiffness;
+pub mod dynamics;
+pub mod signal;
 
 pub mod io;
 

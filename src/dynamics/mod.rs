@@ -1,0 +1,150 @@
+//! Lumped-parameter dynamics of a spur pair (the 6-DOF model of seed 000, written in the
+//! standard form).
+//!
+//! # Coordinates and sign conventions
+//!
+//! The line of action runs from T1 (tangent point on the pinion base circle) to T2 (on the gear
+//! base circle). x is along the line of action, in the direction of the normal force the pinion
+//! exerts on the gear; y is across it, in the direction in which both flank surfaces move at the
+//! contact point. Both angles are positive in the sense of motion: theta_p in the driving sense
+//! of the pinion, theta_g in the driven sense of the gear, so rigid rolling is
+//! `r_bp theta_p = r_bg theta_g`.
+//!
+//! The rotations are integrated as deviations from a rigid-body reference motion given by the
+//! operating profile, `theta_p = theta_ref + phi_p`, `theta_g = (r_bp/r_bg) theta_ref + phi_g`,
+//! so the small vibration is never the difference of two large unwrapped angles. The state is
+//! `q = [phi_p, phi_g, x_p, x_g, y_p, y_g]`.
+//!
+//! # Equations
+//!
+//! Mesh deflection (= DTE as seed 000 defines it, static deflection included), in m:
+//!
+//! `d = r_bp phi_p - r_bg phi_g + x_p - x_g - e(theta_p)`
+//!
+//! with e the static transmission error from the [`MeshExcitation`]. Mesh force (N), with
+//! contact loss (no adhesion, no back-flank contact):
+//!
+//! `F = k(theta_p) d + c_m d_dot` if `d > 0` and that sum is positive, else `F = 0`;
+//! `c_m = 2 zeta sqrt(k_mean m_e)`, `m_e = I_p I_g / (I_p r_bg^2 + I_g r_bp^2)`.
+//!
+//! Friction on pair i (share S_i of F, contact at roll s_i from T1): `mu S_i F`, sign
+//! `lambda_i = sgn(s_i - s_pitch)` (-1 in approach, +1 in recess: the pinion surface slides
+//! faster than the gear's after the pitch point), arms `s_i` about the pinion and `L - s_i` about
+//! the gear, `L = |T1 T2|`. Equations of motion (k_b, c_b bearing stiffness and damping):
+//!
+//! ```text
+//! I_p theta_p'' = T_p - r_bp F - mu F sum_i S_i lambda_i s_i
+//! I_g theta_g'' = r_bg F - T_g + mu F sum_i S_i lambda_i (L - s_i)
+//! m_p x_p'' + c_bp x_p' + k_bp x_p = -F
+//! m_g x_g'' + c_bg x_g' + k_bg x_g = +F
+//! m_p y_p'' + c_bp y_p' + k_bp y_p = -mu F sum_i S_i lambda_i
+//! m_g y_g'' + c_bg y_g' + k_bg y_g = +mu F sum_i S_i lambda_i
+//! ```
+//!
+//! The friction power `mu F |v_slide|` is never negative with these signs.
+//!
+//! Seed 000 writes (angles beta of opposite senses, Eq. of motion as printed):
+//! `I_p beta_p'' = -F_m R_bp - T_p`, `I_g beta_g'' = -F_m R_bg - T_g`,
+//! `F_m = k(t)[x_p - x_g + R_bg beta_g - e(t)] + c_m[...]`, `F_f = -mu F_m` and
+//! `DTE = x_p - x_g + R_bp beta_p + R_bg beta_g - e(t)`. The mesh-force bracket omits the pinion
+//! rotation that the DTE includes, and the torque signs cannot both hold with torques that drive
+//! and load; with `beta_g = -theta_g` its DTE is the `d` above, which this module uses throughout.
+//!
+//! # Drive
+//!
+//! The load torque T_g comes from the [`Drive`]. The input torque is the rigid-body feed-forward
+//! `T_g r_bp/r_bg + (I_p + I_g (r_bp/r_bg)^2) theta_ref''` plus a speed governor on the pinion,
+//! `-J (omega_c^2 phi_p + 2 zeta_c omega_c phi_p')` with `J = I_p + I_g (r_bp/r_bg)^2`, which holds
+//! the mean speed on the profile against friction losses (bandwidth f_c a few hertz, far below
+//! the mesh modes; 0 turns it off).
+//!
+//! # Integrator
+//!
+//! Newmark average acceleration (beta 1/4, gamma 1/2), fixed step, several sub-steps per
+//! output sample. Why: it is unconditionally stable for the linear part, so a stiff bearing or a
+//! large stiffness table cannot make it blow up; it conserves the energy of a linear undamped
+//! system exactly; its only error on a linear mode is a known period elongation
+//! `(2/(omega h)) atan(omega h/2)` (about `(omega h)^2/12`); and since bearings and masses are
+//! diagonal and the mesh couples through one vector, each step solves its 6x6 system by one
+//! Sherman-Morrison update at the cost of one explicit force evaluation. The step h is the
+//! output period divided by the smallest whole number of sub-steps with
+//! `omega_max h <= sqrt(12 max_period_error)` (omega_max the highest natural frequency at the
+//! largest mesh stiffness) and at least `min_steps_per_mesh_period` steps per mesh period at top
+//! speed. The stiffness is read at the predicted pinion angle of the end of each step; contact
+//! loss is an active-set choice per step.
+
+mod excitation;
+mod model;
+mod simulator;
+mod stats;
+
+pub use excitation::{
+    ClosureMesh, ConstantMesh, ContactPoint, MAX_CONTACTS, MeshExcitation, MeshState,
+    RectangularMesh,
+};
+pub use model::{DOF, SpurPairModel, SpurPairParams, natural_frequencies_hz};
+pub use simulator::{Drive, DriveState, Sample, Simulator, SimulatorConfig};
+pub use stats::{DteAccumulator, DteStatistics};
+
+/// What can be wrong with the inputs of the dynamic model.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// A quantity that must be positive is zero or negative.
+    #[error("{name} is {value}: it must be positive")]
+    NonPositive {
+        /// What the value is.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A quantity that must not be negative is negative.
+    #[error("{name} is {value}: it must not be negative (a negative value feeds energy in)")]
+    Negative {
+        /// What the value is.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A quantity is NaN or infinite.
+    #[error("{name} is {value}: it must be a finite number")]
+    NotFinite {
+        /// What the value is.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A quantity lies outside its range.
+    #[error("{name} is {value}: it must be {expected}")]
+    OutOfRange {
+        /// What the value is.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range.
+        expected: &'static str,
+    },
+    /// The sample rate does not resolve the mesh frequency.
+    #[error(
+        "sample rate {sample_rate_hz} Hz is not above twice the mesh frequency {mesh_frequency_hz} Hz at top speed: raise the sample rate or lower the speed"
+    )]
+    SampleRateTooLow {
+        /// The sample rate (Hz).
+        sample_rate_hz: f64,
+        /// The mesh frequency at top speed (Hz).
+        mesh_frequency_hz: f64,
+    },
+    /// The linearised model has a growing mode.
+    #[error(
+        "the linearised model is unstable with friction coefficient {friction_coeff} and mesh damping ratio {mesh_damping_ratio}: a mode at {frequency_hz} Hz grows at {growth_rate_per_s} 1/s; lower the friction coefficient or raise the damping"
+    )]
+    Unstable {
+        /// The friction coefficient in use.
+        friction_coeff: f64,
+        /// The mesh damping ratio in use.
+        mesh_damping_ratio: f64,
+        /// Real part of the growing eigenvalue (1/s).
+        growth_rate_per_s: f64,
+        /// Its frequency (Hz).
+        frequency_hz: f64,
+    },
+}

@@ -1,0 +1,570 @@
+//! The streaming time integrator: Newmark average acceleration with sub-steps.
+
+use super::DynamicsError;
+use super::excitation::{MeshExcitation, MeshState};
+use super::model::{DOF, SpurPairModel};
+
+/// The rigid-body reference motion and the load at one instant, supplied by an operating
+/// profile (`crate::signal::OperatingProfile` implements [`Drive`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveState {
+    /// Reference pinion angle theta_ref (rad, unwrapped).
+    pub pinion_angle_rad: f64,
+    /// Reference pinion speed (rad/s).
+    pub pinion_speed_rad_per_s: f64,
+    /// Reference pinion angular acceleration (rad/s^2).
+    pub pinion_accel_rad_per_s2: f64,
+    /// Load torque T_g on the gear, resisting its rotation (N m).
+    pub load_torque_nm: f64,
+}
+
+/// The operating point as a function of time.
+pub trait Drive {
+    /// Reference motion and load at `time_s` (s from the start of the run).
+    fn at(&self, time_s: f64) -> DriveState;
+    /// Largest reference pinion speed over the run (rad/s), for the step bound.
+    fn max_pinion_speed_rad_per_s(&self) -> f64;
+}
+
+impl<T: Drive + ?Sized> Drive for &T {
+    fn at(&self, time_s: f64) -> DriveState {
+        (**self).at(time_s)
+    }
+    fn max_pinion_speed_rad_per_s(&self) -> f64 {
+        (**self).max_pinion_speed_rad_per_s()
+    }
+}
+
+/// Settings of the integrator and of the speed governor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulatorConfig {
+    /// Output sample rate f_s (Hz).
+    pub sample_rate_hz: f64,
+    /// Largest relative period error of the Newmark scheme on the highest natural frequency
+    /// (dimensionless). The trapezoidal rule lengthens a period by `(omega h)^2 / 12`, so the
+    /// step obeys `omega_max h <= sqrt(12 max_period_error)`.
+    pub max_period_error: f64,
+    /// Fewest integration steps per mesh period at the top speed (the stiffness changes
+    /// abruptly at the start and end of double contact, and a step samples it once).
+    pub min_steps_per_mesh_period: f64,
+    /// Bandwidth f_c of the speed governor on the pinion (Hz); 0 turns it off (free rotation,
+    /// used for free-response checks).
+    pub governor_bandwidth_hz: f64,
+    /// Damping ratio zeta_c of the governor loop.
+    pub governor_damping_ratio: f64,
+    /// Forces the number of sub-steps per output sample instead of the rule above (for
+    /// convergence studies).
+    pub substeps_override: Option<u32>,
+}
+
+impl SimulatorConfig {
+    /// Defaults at sample rate `sample_rate_hz`: period error 1 %, 50 steps per mesh period,
+    /// governor at 5 Hz with damping ratio 1.
+    pub fn new(sample_rate_hz: f64) -> Self {
+        Self {
+            sample_rate_hz,
+            max_period_error: 0.01,
+            min_steps_per_mesh_period: 50.0,
+            governor_bandwidth_hz: 5.0,
+            governor_damping_ratio: 1.0,
+            substeps_override: None,
+        }
+    }
+}
+
+/// One output sample of the simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// Time of the sample (s).
+    pub time_s: f64,
+    /// Pinion angle theta_p (rad, unwrapped, positive in the driving direction).
+    pub pinion_angle_rad: f64,
+    /// Gear angle theta_g (rad, unwrapped, positive in the driven direction).
+    pub gear_angle_rad: f64,
+    /// Pinion speed (rad/s).
+    pub pinion_speed_rad_per_s: f64,
+    /// Dynamic transmission error as seed 000 defines it: the total mesh deflection along the
+    /// line of action `d` (m), static deflection included; negative when the teeth separate.
+    pub dte_m: f64,
+    /// Normal mesh force F (N), zero when the teeth separate.
+    pub mesh_force_n: f64,
+    /// Net friction force across the line of action on the gear (N).
+    pub friction_force_n: f64,
+    /// Mesh stiffness at the current mesh position (N/m).
+    pub mesh_stiffness_n_per_m: f64,
+    /// Static transmission error at the current mesh position (m).
+    pub static_te_m: f64,
+    /// Whether the teeth are in contact.
+    pub in_contact: bool,
+    /// Force of the pinion shaft on its bearing `[along, across]` the line of action (N):
+    /// `k_bp x_p + c_bp x_p_dot`, likewise for y.
+    pub pinion_bearing_force_n: [f64; 2],
+    /// Force of the gear shaft on its bearing `[along, across]` the line of action (N).
+    pub gear_bearing_force_n: [f64; 2],
+    /// Input torque on the pinion from the drive (N m): feed-forward plus governor.
+    pub input_torque_nm: f64,
+    /// Load torque on the gear (N m).
+    pub load_torque_nm: f64,
+}
+
+/// Mesh quantities evaluated at one instant.
+struct MeshEval {
+    stiffness: f64,
+    te: f64,
+    te_rate: f64,
+    /// Generalised direction of the mesh force (projection plus friction terms).
+    w: [f64; DOF],
+    /// Net friction direction sum_i share_i lambda_i.
+    friction_sign: f64,
+}
+
+/// Streaming simulator of a [`SpurPairModel`] driven by a [`Drive`] with a [`MeshExcitation`].
+///
+/// It advances one output sample per call to [`Simulator::step`], with a fixed number of
+/// Newmark sub-steps inside; memory does not grow with the duration.
+pub struct Simulator<E: MeshExcitation, D: Drive> {
+    model: SpurPairModel,
+    excitation: E,
+    drive: D,
+    substeps: u32,
+    step_s: f64,
+    sample_index: u64,
+    mesh_damping: f64,
+    governor_k: f64,
+    governor_c: f64,
+    gear_ratio: f64,
+    /// 1 / (M + h/2 C0 + h^2/4 K0), diagonal.
+    inv_dynamic: [f64; DOF],
+    q: [f64; DOF],
+    v: [f64; DOF],
+    a: [f64; DOF],
+    in_contact: bool,
+    last: Sample,
+}
+
+fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
+    /// Builds a simulator starting at `t = 0` from the static equilibrium under the load at
+    /// `t = 0` (mesh deflection `F/k`, bearings deflected by `F/k_b`, no vibration).
+    ///
+    /// Errors: a sample rate that is not positive and finite, a sample rate not above twice the
+    /// mesh frequency at the top speed, a negative governor setting or period error, and a
+    /// linearised model (mean and largest stiffness, friction at either end of the line of
+    /// action) with a growing mode.
+    pub fn new(
+        model: SpurPairModel,
+        excitation: E,
+        drive: D,
+        config: SimulatorConfig,
+    ) -> Result<Self, DynamicsError> {
+        let fs = config.sample_rate_hz;
+        if !(fs.is_finite() && fs > 0.0) {
+            return Err(DynamicsError::NonPositive {
+                name: "sample rate",
+                value: fs,
+            });
+        }
+        if !(config.max_period_error.is_finite() && config.max_period_error > 0.0) {
+            return Err(DynamicsError::NonPositive {
+                name: "largest period error",
+                value: config.max_period_error,
+            });
+        }
+        if !(config.min_steps_per_mesh_period.is_finite() && config.min_steps_per_mesh_period > 0.0)
+        {
+            return Err(DynamicsError::NonPositive {
+                name: "steps per mesh period",
+                value: config.min_steps_per_mesh_period,
+            });
+        }
+        for (name, value) in [
+            ("governor bandwidth", config.governor_bandwidth_hz),
+            ("governor damping ratio", config.governor_damping_ratio),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(DynamicsError::Negative { name, value });
+            }
+        }
+        let max_speed = drive.max_pinion_speed_rad_per_s().abs();
+        let teeth = excitation.pinion_teeth().map_or(0.0, f64::from);
+        let mesh_hz_max = max_speed * teeth / std::f64::consts::TAU;
+        if !mesh_hz_max.is_finite() {
+            return Err(DynamicsError::NotFinite {
+                name: "top pinion speed",
+                value: max_speed,
+            });
+        }
+        if fs <= 2.0 * mesh_hz_max {
+            return Err(DynamicsError::SampleRateTooLow {
+                sample_rate_hz: fs,
+                mesh_frequency_hz: mesh_hz_max,
+            });
+        }
+
+        let p = *model.params();
+        let k_mean = excitation.mean_stiffness_n_per_m();
+        let k_max = excitation.max_stiffness_n_per_m().max(k_mean);
+        let mesh_damping = model.mesh_damping_n_s_per_m(k_mean);
+        let gear_ratio = p.pinion_base_radius_m / p.gear_base_radius_m;
+        let j_eff = p.pinion_inertia_kg_m2 + p.gear_inertia_kg_m2 * gear_ratio * gear_ratio;
+        let omega_c = std::f64::consts::TAU * config.governor_bandwidth_hz;
+        let governor_k = j_eff * omega_c * omega_c;
+        let governor_c = j_eff * 2.0 * config.governor_damping_ratio * omega_c;
+        let mut extra_k = [0.0; DOF];
+        let mut extra_c = [0.0; DOF];
+        extra_k[0] = governor_k;
+        extra_c[0] = governor_c;
+        for k in [k_mean, k_max] {
+            for roll in [0.0, model.line_of_action_length_m()] {
+                model.check_linear_stability(k, mesh_damping, extra_k, extra_c, roll)?;
+            }
+        }
+
+        let f_max = super::natural_frequencies_hz(&model, k_max)
+            .last()
+            .copied()
+            .unwrap_or(0.0);
+        let omega_max = std::f64::consts::TAU * f_max;
+        let substeps = match config.substeps_override {
+            Some(n) if n > 0 => n,
+            Some(n) => {
+                return Err(DynamicsError::NonPositive {
+                    name: "sub-step count",
+                    value: f64::from(n),
+                });
+            }
+            None => {
+                let by_frequency =
+                    (omega_max / fs / (12.0 * config.max_period_error).sqrt()).ceil();
+                let by_mesh = (config.min_steps_per_mesh_period * mesh_hz_max / fs).ceil();
+                by_frequency.max(by_mesh).max(1.0) as u32
+            }
+        };
+        let step_s = 1.0 / (fs * f64::from(substeps));
+
+        let m = model.mass_diagonal();
+        let kb = model.bearing_stiffness_diagonal();
+        let cb = model.bearing_damping_diagonal();
+        let mut inv_dynamic = [0.0; DOF];
+        for i in 0..DOF {
+            let c0 = cb[i] + extra_c[i];
+            let k0 = kb[i] + extra_k[i];
+            inv_dynamic[i] = 1.0 / (m[i] + 0.5 * step_s * c0 + 0.25 * step_s * step_s * k0);
+        }
+
+        let mut sim = Self {
+            model,
+            excitation,
+            drive,
+            substeps,
+            step_s,
+            sample_index: 0,
+            mesh_damping,
+            governor_k,
+            governor_c,
+            gear_ratio,
+            inv_dynamic,
+            q: [0.0; DOF],
+            v: [0.0; DOF],
+            a: [0.0; DOF],
+            in_contact: true,
+            last: Sample::default(),
+        };
+        sim.start_from_static_equilibrium();
+        Ok(sim)
+    }
+
+    /// Static equilibrium at t = 0 without friction: phi_p = 0 (governor at rest), bearings
+    /// deflected by the mesh force, gear rotated so that the mesh deflects by F/k.
+    fn start_from_static_equilibrium(&mut self) {
+        let p = *self.model.params();
+        let drive = self.drive.at(0.0);
+        let mesh = self.excitation.at(drive.pinion_angle_rad);
+        let force = drive.load_torque_nm / p.gear_base_radius_m;
+        let x_p = -force / p.pinion_bearing_stiffness_n_per_m;
+        let x_g = force / p.gear_bearing_stiffness_n_per_m;
+        let deflection = force / mesh.stiffness_n_per_m;
+        let phi_g = (x_p - x_g - mesh.static_te_m - deflection) / p.gear_base_radius_m;
+        let q = [0.0, phi_g, x_p, x_g, 0.0, 0.0];
+        self.set_state(q, [0.0; DOF]);
+    }
+
+    /// Sets the state `q = [phi_p, phi_g, x_p, x_g, y_p, y_g]` (rad, rad, m, m, m, m, measured
+    /// from the reference motion) and its rate `v` (rad/s, m/s) at the current time, and
+    /// recomputes the accelerations from the equations of motion. Free-response studies use it.
+    pub fn set_state(&mut self, q: [f64; DOF], v: [f64; DOF]) {
+        self.q = q;
+        self.v = v;
+        let t = self.time_s();
+        let drive = self.drive.at(t);
+        let mesh = self.mesh_eval(&drive, &q, &v);
+        let d = dot(&self.model.mesh_projection(), &q) - mesh.te;
+        let d_rate = dot(&self.model.mesh_projection(), &v) - mesh.te_rate;
+        let trial = mesh.stiffness * d + self.mesh_damping * d_rate;
+        self.in_contact = d > 0.0 && trial > 0.0;
+        let force = if self.in_contact { trial } else { 0.0 };
+        let rhs = self.rhs(&drive, &q, &v);
+        let m = self.model.mass_diagonal();
+        for i in 0..DOF {
+            self.a[i] = (rhs[i] - mesh.w[i] * force) / m[i];
+        }
+        self.last = self.sample(&drive, &mesh, force);
+    }
+
+    /// Current state `(q, v)` in the coordinates of [`Simulator::set_state`].
+    pub fn state(&self) -> ([f64; DOF], [f64; DOF]) {
+        (self.q, self.v)
+    }
+
+    /// Time of the latest sample (s).
+    pub fn time_s(&self) -> f64 {
+        self.sample_index as f64 / self.sample_rate_hz()
+    }
+
+    /// Output sample rate (Hz).
+    pub fn sample_rate_hz(&self) -> f64 {
+        1.0 / (self.step_s * f64::from(self.substeps))
+    }
+
+    /// Newmark sub-steps per output sample.
+    pub fn substeps(&self) -> u32 {
+        self.substeps
+    }
+
+    /// Integration step h (s).
+    pub fn step_s(&self) -> f64 {
+        self.step_s
+    }
+
+    /// Mesh damping coefficient c_m in use (N s/m).
+    pub fn mesh_damping_n_s_per_m(&self) -> f64 {
+        self.mesh_damping
+    }
+
+    /// The model being integrated.
+    pub fn model(&self) -> &SpurPairModel {
+        &self.model
+    }
+
+    /// The latest sample (the initial state before the first step).
+    pub fn last_sample(&self) -> Sample {
+        self.last
+    }
+
+    /// Right-hand side without the mesh force: external forces minus the diagonal damping and
+    /// stiffness terms.
+    #[inline]
+    fn rhs(&self, drive: &DriveState, q: &[f64; DOF], v: &[f64; DOF]) -> [f64; DOF] {
+        let p = self.model.params();
+        let rho = self.gear_ratio;
+        let alpha = drive.pinion_accel_rad_per_s2;
+        let t_g = drive.load_torque_nm;
+        let kb = [
+            self.governor_k,
+            0.0,
+            p.pinion_bearing_stiffness_n_per_m,
+            p.gear_bearing_stiffness_n_per_m,
+            p.pinion_bearing_stiffness_n_per_m,
+            p.gear_bearing_stiffness_n_per_m,
+        ];
+        let cb = [
+            self.governor_c,
+            0.0,
+            p.pinion_bearing_damping_n_s_per_m,
+            p.gear_bearing_damping_n_s_per_m,
+            p.pinion_bearing_damping_n_s_per_m,
+            p.gear_bearing_damping_n_s_per_m,
+        ];
+        // Feed-forward input torque minus the reference inertial load on the pinion, and the
+        // load plus the reference inertial load on the gear.
+        let f = [
+            t_g * rho + p.gear_inertia_kg_m2 * rho * rho * alpha,
+            -t_g - p.gear_inertia_kg_m2 * rho * alpha,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        let mut r = [0.0; DOF];
+        for i in 0..DOF {
+            r[i] = f[i] - cb[i] * v[i] - kb[i] * q[i];
+        }
+        r
+    }
+
+    /// Mesh stiffness, static TE and force direction at the pinion angle implied by `q`.
+    #[inline]
+    fn mesh_eval(&self, drive: &DriveState, q: &[f64; DOF], v: &[f64; DOF]) -> MeshEval {
+        let p = self.model.params();
+        let theta_p = drive.pinion_angle_rad + q[0];
+        let omega_p = drive.pinion_speed_rad_per_s + v[0];
+        let state: MeshState = self.excitation.at(theta_p);
+        let mut sum_sign = 0.0;
+        let mut sum_pinion_arm = 0.0;
+        let mut sum_gear_arm = 0.0;
+        let length = self.model.line_of_action_length_m();
+        for c in state.contacts() {
+            let lambda = if c.roll_m > p.pitch_point_roll_m {
+                1.0
+            } else if c.roll_m < p.pitch_point_roll_m {
+                -1.0
+            } else {
+                0.0
+            };
+            sum_sign += c.load_share * lambda;
+            sum_pinion_arm += c.load_share * lambda * c.roll_m;
+            sum_gear_arm += c.load_share * lambda * (length - c.roll_m);
+        }
+        let mu = p.friction_coeff;
+        MeshEval {
+            stiffness: state.stiffness_n_per_m,
+            te: state.static_te_m,
+            te_rate: state.static_te_slope_m_per_rad * omega_p,
+            w: [
+                p.pinion_base_radius_m + mu * sum_pinion_arm,
+                -p.gear_base_radius_m - mu * sum_gear_arm,
+                1.0,
+                -1.0,
+                mu * sum_sign,
+                -mu * sum_sign,
+            ],
+            friction_sign: sum_sign,
+        }
+    }
+
+    fn sample(&self, drive: &DriveState, mesh: &MeshEval, force: f64) -> Sample {
+        let p = self.model.params();
+        let g = self.model.mesh_projection();
+        let (q, v) = (&self.q, &self.v);
+        Sample {
+            time_s: self.time_s(),
+            pinion_angle_rad: drive.pinion_angle_rad + q[0],
+            gear_angle_rad: drive.pinion_angle_rad * self.gear_ratio + q[1],
+            pinion_speed_rad_per_s: drive.pinion_speed_rad_per_s + v[0],
+            dte_m: dot(&g, q) - mesh.te,
+            mesh_force_n: force,
+            friction_force_n: p.friction_coeff * mesh.friction_sign * force,
+            mesh_stiffness_n_per_m: mesh.stiffness,
+            static_te_m: mesh.te,
+            in_contact: self.in_contact,
+            pinion_bearing_force_n: [
+                p.pinion_bearing_stiffness_n_per_m * q[2]
+                    + p.pinion_bearing_damping_n_s_per_m * v[2],
+                p.pinion_bearing_stiffness_n_per_m * q[4]
+                    + p.pinion_bearing_damping_n_s_per_m * v[4],
+            ],
+            gear_bearing_force_n: [
+                p.gear_bearing_stiffness_n_per_m * q[3] + p.gear_bearing_damping_n_s_per_m * v[3],
+                p.gear_bearing_stiffness_n_per_m * q[5] + p.gear_bearing_damping_n_s_per_m * v[5],
+            ],
+            input_torque_nm: drive.load_torque_nm * self.gear_ratio
+                + (p.pinion_inertia_kg_m2 + p.gear_inertia_kg_m2 * self.gear_ratio.powi(2))
+                    * drive.pinion_accel_rad_per_s2
+                - self.governor_k * q[0]
+                - self.governor_c * v[0],
+            load_torque_nm: drive.load_torque_nm,
+        }
+    }
+
+    /// One Newmark step (beta 1/4, gamma 1/2) from `t` to `t + h` ending at `t_next`.
+    ///
+    /// With `q~ = q + h v + h^2/4 a`, `v~ = v + h/2 a` the new acceleration solves
+    /// `D a + w H (F~ + kappa g.a) = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal),
+    /// `kappa = k h^2/4 + c_m h/2`, `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact.
+    /// The rank-one term is solved by Sherman-Morrison:
+    /// `a = D^-1 r' - D^-1 w kappa (g.D^-1 r') / (1 + kappa g.D^-1 w)`, `r' = r - w F~`.
+    #[inline]
+    fn newmark_step(&mut self, t_next: f64) -> (DriveState, MeshEval, f64) {
+        let h = self.step_s;
+        let drive = self.drive.at(t_next);
+        let mut qp = [0.0; DOF];
+        let mut vp = [0.0; DOF];
+        for i in 0..DOF {
+            qp[i] = self.q[i] + h * self.v[i] + 0.25 * h * h * self.a[i];
+            vp[i] = self.v[i] + 0.5 * h * self.a[i];
+        }
+        let mesh = self.mesh_eval(&drive, &qp, &vp);
+        let g = self.model.mesh_projection();
+        let r = self.rhs(&drive, &qp, &vp);
+        let k = mesh.stiffness;
+        let c = self.mesh_damping;
+        let d_pred = dot(&g, &qp) - mesh.te;
+        let rate_pred = dot(&g, &vp) - mesh.te_rate;
+        let force_pred = k * d_pred + c * rate_pred;
+        let kappa = 0.25 * k * h * h + 0.5 * c * h;
+
+        let solve_contact = |inv: &[f64; DOF]| -> ([f64; DOF], f64) {
+            let mut y = [0.0; DOF];
+            let mut z = [0.0; DOF];
+            for i in 0..DOF {
+                y[i] = inv[i] * (r[i] - mesh.w[i] * force_pred);
+                z[i] = inv[i] * mesh.w[i];
+            }
+            let scale = kappa * dot(&g, &y) / (1.0 + kappa * dot(&g, &z));
+            let mut a = [0.0; DOF];
+            for i in 0..DOF {
+                a[i] = y[i] - z[i] * scale;
+            }
+            let force = force_pred + kappa * dot(&g, &a);
+            (a, force)
+        };
+        let solve_free = |inv: &[f64; DOF]| -> [f64; DOF] {
+            let mut a = [0.0; DOF];
+            for i in 0..DOF {
+                a[i] = inv[i] * r[i];
+            }
+            a
+        };
+        let deflection = |a: &[f64; DOF]| -> (f64, f64) {
+            let ga = dot(&g, a);
+            (d_pred + 0.25 * h * h * ga, rate_pred + 0.5 * h * ga)
+        };
+
+        let inv = self.inv_dynamic;
+        let (a_new, force, contact) = if self.in_contact {
+            let (a, force) = solve_contact(&inv);
+            let (d, _) = deflection(&a);
+            if force > 0.0 && d > 0.0 {
+                (a, force, true)
+            } else {
+                (solve_free(&inv), 0.0, false)
+            }
+        } else {
+            let a = solve_free(&inv);
+            let (d, rate) = deflection(&a);
+            if d > 0.0 && k * d + c * rate > 0.0 {
+                let (a, force) = solve_contact(&inv);
+                (a, force.max(0.0), true)
+            } else {
+                (a, 0.0, false)
+            }
+        };
+        for i in 0..DOF {
+            self.q[i] = qp[i] + 0.25 * h * h * a_new[i];
+            self.v[i] = vp[i] + 0.5 * h * a_new[i];
+        }
+        self.a = a_new;
+        self.in_contact = contact;
+        (drive, mesh, force)
+    }
+
+    /// Advances by one output sample (all its sub-steps) and returns the sample at its end.
+    pub fn step(&mut self) -> Sample {
+        let fs = self.sample_rate_hz();
+        let n = self.substeps;
+        let t0 = self.sample_index as f64 / fs;
+        let mut last = None;
+        for j in 1..=n {
+            let t = t0 + f64::from(j) * self.step_s;
+            last = Some(self.newmark_step(t));
+        }
+        self.sample_index += 1;
+        if let Some((drive, mesh, force)) = last {
+            self.last = self.sample(&drive, &mesh, force);
+        }
+        self.last
+    }
+}
