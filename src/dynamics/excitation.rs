@@ -181,6 +181,7 @@ pub struct RectangularMesh {
     double_n_per_m: f64,
     base_pitch_m: f64,
     start_roll_m: f64,
+    cycles_per_rad: f64,
 }
 
 impl RectangularMesh {
@@ -232,13 +233,20 @@ impl RectangularMesh {
             double_n_per_m,
             base_pitch_m: std::f64::consts::TAU * pinion_base_radius_m / f64::from(pinion_teeth),
             start_roll_m,
+            cycles_per_rad: f64::from(pinion_teeth) / std::f64::consts::TAU,
         })
     }
 
     /// Mesh cycle phase in [0, 1) at pinion angle `theta_p_rad`.
     fn phase(&self, theta_p_rad: f64) -> f64 {
-        let cycles = theta_p_rad * f64::from(self.pinion_teeth) / std::f64::consts::TAU;
-        cycles - cycles.floor()
+        let cycles = theta_p_rad * self.cycles_per_rad;
+        // Truncation instead of `floor` (a library call on baseline x86-64), then wrap.
+        let fraction = cycles - (cycles as i64) as f64;
+        if fraction < 0.0 {
+            fraction + 1.0
+        } else {
+            fraction
+        }
     }
 }
 

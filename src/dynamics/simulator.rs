@@ -58,12 +58,17 @@ pub struct SimulatorConfig {
 }
 
 impl SimulatorConfig {
-    /// Defaults at sample rate `sample_rate_hz`: period error 1 %, 50 steps per mesh period,
-    /// governor at 5 Hz with damping ratio 1.
+    /// Defaults at sample rate `sample_rate_hz`: period error 4 % on the highest mode, 50 steps
+    /// per mesh period, governor at 5 Hz with damping ratio 1.
+    ///
+    /// For the seed 000 pair at 50 kHz the 4 % rule gives 2 sub-steps: the highest modes (the
+    /// pinion bearing modes, 9 to 10 kHz) run 3.3 % long, the mesh mode (4.3 kHz) 0.6 %, and
+    /// the DTE standard deviation is within 0.1 % of its converged value (4, 8 and 16 sub-steps
+    /// agree to 2e-5). 1 % costs 4 sub-steps and twice the time.
     pub fn new(sample_rate_hz: f64) -> Self {
         Self {
             sample_rate_hz,
-            max_period_error: 0.01,
+            max_period_error: 0.04,
             min_steps_per_mesh_period: 50.0,
             governor_bandwidth_hz: 5.0,
             governor_damping_ratio: 1.0,
@@ -135,6 +140,12 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     gear_ratio: f64,
     /// 1 / (M + h/2 C0 + h^2/4 K0), diagonal.
     inv_dynamic: [f64; DOF],
+    /// Diagonal stiffness K0 (bearings and governor).
+    k0: [f64; DOF],
+    /// Diagonal damping C0 (bearings and governor).
+    c0: [f64; DOF],
+    /// Mesh projection g.
+    g: [f64; DOF],
     q: [f64; DOF],
     v: [f64; DOF],
     a: [f64; DOF],
@@ -142,8 +153,10 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     last: Sample,
 }
 
+/// Dot product, summed pairwise to shorten the dependency chain.
+#[inline(always)]
 fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]) + (a[4] * b[4] + a[5] * b[5])
 }
 
 impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
@@ -249,11 +262,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let kb = model.bearing_stiffness_diagonal();
         let cb = model.bearing_damping_diagonal();
         let mut inv_dynamic = [0.0; DOF];
+        let mut k0 = [0.0; DOF];
+        let mut c0 = [0.0; DOF];
         for i in 0..DOF {
-            let c0 = cb[i] + extra_c[i];
-            let k0 = kb[i] + extra_k[i];
-            inv_dynamic[i] = 1.0 / (m[i] + 0.5 * step_s * c0 + 0.25 * step_s * step_s * k0);
+            c0[i] = cb[i] + extra_c[i];
+            k0[i] = kb[i] + extra_k[i];
+            inv_dynamic[i] = 1.0 / (m[i] + 0.5 * step_s * c0[i] + 0.25 * step_s * step_s * k0[i]);
         }
+        let g = model.mesh_projection();
 
         let mut sim = Self {
             model,
@@ -267,6 +283,9 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             governor_c,
             gear_ratio,
             inv_dynamic,
+            k0,
+            c0,
+            g,
             q: [0.0; DOF],
             v: [0.0; DOF],
             a: [0.0; DOF],
@@ -362,22 +381,6 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let rho = self.gear_ratio;
         let alpha = drive.pinion_accel_rad_per_s2;
         let t_g = drive.load_torque_nm;
-        let kb = [
-            self.governor_k,
-            0.0,
-            p.pinion_bearing_stiffness_n_per_m,
-            p.gear_bearing_stiffness_n_per_m,
-            p.pinion_bearing_stiffness_n_per_m,
-            p.gear_bearing_stiffness_n_per_m,
-        ];
-        let cb = [
-            self.governor_c,
-            0.0,
-            p.pinion_bearing_damping_n_s_per_m,
-            p.gear_bearing_damping_n_s_per_m,
-            p.pinion_bearing_damping_n_s_per_m,
-            p.gear_bearing_damping_n_s_per_m,
-        ];
         // Feed-forward input torque minus the reference inertial load on the pinion, and the
         // load plus the reference inertial load on the gear.
         let f = [
@@ -390,7 +393,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         ];
         let mut r = [0.0; DOF];
         for i in 0..DOF {
-            r[i] = f[i] - cb[i] * v[i] - kb[i] * q[i];
+            r[i] = f[i] - self.c0[i] * v[i] - self.k0[i] * q[i];
         }
         r
     }
@@ -407,13 +410,9 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let mut sum_gear_arm = 0.0;
         let length = self.model.line_of_action_length_m();
         for c in state.contacts() {
-            let lambda = if c.roll_m > p.pitch_point_roll_m {
-                1.0
-            } else if c.roll_m < p.pitch_point_roll_m {
-                -1.0
-            } else {
-                0.0
-            };
+            // sgn(s - s_pitch), 0 at the pitch point, without branches.
+            let lambda = f64::from(i8::from(c.roll_m > p.pitch_point_roll_m))
+                - f64::from(i8::from(c.roll_m < p.pitch_point_roll_m));
             sum_sign += c.load_share * lambda;
             sum_pinion_arm += c.load_share * lambda * c.roll_m;
             sum_gear_arm += c.load_share * lambda * (length - c.roll_m);
@@ -475,78 +474,71 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     /// `D a + w H (F~ + kappa g.a) = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal),
     /// `kappa = k h^2/4 + c_m h/2`, `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact.
     /// The rank-one term is solved by Sherman-Morrison:
-    /// `a = D^-1 r' - D^-1 w kappa (g.D^-1 r') / (1 + kappa g.D^-1 w)`, `r' = r - w F~`.
+    /// `a = y - z kappa (g.y) / (1 + kappa g.z)` with `y = D^-1 (r - w F~)`, `z = D^-1 w`.
     #[inline]
     fn newmark_step(&mut self, t_next: f64) -> (DriveState, MeshEval, f64) {
         let h = self.step_s;
+        let hh4 = 0.25 * h * h;
+        let h2 = 0.5 * h;
         let drive = self.drive.at(t_next);
         let mut qp = [0.0; DOF];
         let mut vp = [0.0; DOF];
         for i in 0..DOF {
-            qp[i] = self.q[i] + h * self.v[i] + 0.25 * h * h * self.a[i];
-            vp[i] = self.v[i] + 0.5 * h * self.a[i];
+            qp[i] = self.q[i] + h * self.v[i] + hh4 * self.a[i];
+            vp[i] = self.v[i] + h2 * self.a[i];
         }
         let mesh = self.mesh_eval(&drive, &qp, &vp);
-        let g = self.model.mesh_projection();
+        let g = &self.g;
         let r = self.rhs(&drive, &qp, &vp);
+        let inv = &self.inv_dynamic;
         let k = mesh.stiffness;
         let c = self.mesh_damping;
-        let d_pred = dot(&g, &qp) - mesh.te;
-        let rate_pred = dot(&g, &vp) - mesh.te_rate;
+        let d_pred = dot(g, &qp) - mesh.te;
+        let rate_pred = dot(g, &vp) - mesh.te_rate;
         let force_pred = k * d_pred + c * rate_pred;
-        let kappa = 0.25 * k * h * h + 0.5 * c * h;
+        let kappa = hh4 * k + h2 * c;
 
-        let solve_contact = |inv: &[f64; DOF]| -> ([f64; DOF], f64) {
-            let mut y = [0.0; DOF];
-            let mut z = [0.0; DOF];
-            for i in 0..DOF {
-                y[i] = inv[i] * (r[i] - mesh.w[i] * force_pred);
-                z[i] = inv[i] * mesh.w[i];
-            }
-            let scale = kappa * dot(&g, &y) / (1.0 + kappa * dot(&g, &z));
-            let mut a = [0.0; DOF];
-            for i in 0..DOF {
-                a[i] = y[i] - z[i] * scale;
-            }
-            let force = force_pred + kappa * dot(&g, &a);
-            (a, force)
-        };
-        let solve_free = |inv: &[f64; DOF]| -> [f64; DOF] {
-            let mut a = [0.0; DOF];
-            for i in 0..DOF {
-                a[i] = inv[i] * r[i];
-            }
-            a
-        };
-        let deflection = |a: &[f64; DOF]| -> (f64, f64) {
-            let ga = dot(&g, a);
-            (d_pred + 0.25 * h * h * ga, rate_pred + 0.5 * h * ga)
-        };
+        // Free flight: D a = r.
+        let mut a_free = [0.0; DOF];
+        for i in 0..DOF {
+            a_free[i] = inv[i] * r[i];
+        }
+        let ga_free = dot(g, &a_free);
+        // In contact: Sherman-Morrison on the rank-one mesh term.
+        let mut y = [0.0; DOF];
+        let mut z = [0.0; DOF];
+        for i in 0..DOF {
+            z[i] = inv[i] * mesh.w[i];
+            y[i] = a_free[i] - z[i] * force_pred;
+        }
+        let gy = ga_free - dot(g, &z) * force_pred;
+        let gz = dot(g, &z);
+        let scale = kappa * gy / (1.0 + kappa * gz);
+        let ga_contact = gy - gz * scale;
+        let force_contact = force_pred + kappa * ga_contact;
+        let d_contact = d_pred + hh4 * ga_contact;
+        let contact_consistent = force_contact > 0.0 && d_contact > 0.0;
 
-        let inv = self.inv_dynamic;
-        let (a_new, force, contact) = if self.in_contact {
-            let (a, force) = solve_contact(&inv);
-            let (d, _) = deflection(&a);
-            if force > 0.0 && d > 0.0 {
-                (a, force, true)
-            } else {
-                (solve_free(&inv), 0.0, false)
-            }
+        let contact = if self.in_contact {
+            contact_consistent
         } else {
-            let a = solve_free(&inv);
-            let (d, rate) = deflection(&a);
-            if d > 0.0 && k * d + c * rate > 0.0 {
-                let (a, force) = solve_contact(&inv);
-                (a, force.max(0.0), true)
-            } else {
-                (a, 0.0, false)
+            let d_free = d_pred + hh4 * ga_free;
+            let rate_free = rate_pred + h2 * ga_free;
+            d_free > 0.0 && k * d_free + c * rate_free > 0.0 && force_contact > 0.0
+        };
+        let force = if contact {
+            for i in 0..DOF {
+                self.a[i] = y[i] - z[i] * scale;
             }
+            force_contact
+        } else {
+            self.a = a_free;
+            0.0
         };
         for i in 0..DOF {
-            self.q[i] = qp[i] + 0.25 * h * h * a_new[i];
-            self.v[i] = vp[i] + 0.5 * h * a_new[i];
+            self.q[i] = qp[i] + hh4 * self.a[i];
+            self.v[i] = vp[i] + h2 * self.a[i];
         }
-        self.a = a_new;
         self.in_contact = contact;
         (drive, mesh, force)
     }

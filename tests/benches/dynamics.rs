@@ -22,7 +22,7 @@ const DURATION_S: f64 = 10.0;
 /// The `rectangular_friction` scenario of tests/python/dynamics_reference.py: seed 000 pair,
 /// bearing damping 1e4 N s/m, zeta 0.07, mu 0.05, contact ratio 1.6 with 1.2e9 / 1.8e9 N/m,
 /// 1500 rpm, 1000 N m.
-fn simulator() -> Simulator<RectangularMesh, OperatingProfile> {
+fn simulator(max_period_error: Option<f64>) -> Simulator<RectangularMesh, OperatingProfile> {
     let params = SpurPairParams::seed_000(1e4, 0.07, 0.05);
     let pb = TAU * params.pinion_base_radius_m / 22.0;
     let mesh = RectangularMesh::new(
@@ -39,13 +39,11 @@ fn simulator() -> Simulator<RectangularMesh, OperatingProfile> {
         TorqueProfile::Constant { torque_nm: 1000.0 },
     )
     .unwrap();
-    Simulator::new(
-        SpurPairModel::new(params).unwrap(),
-        mesh,
-        drive,
-        SimulatorConfig::new(FS),
-    )
-    .unwrap()
+    let mut config = SimulatorConfig::new(FS);
+    if let Some(e) = max_period_error {
+        config.max_period_error = e;
+    }
+    Simulator::new(SpurPairModel::new(params).unwrap(), mesh, drive, config).unwrap()
 }
 
 fn bench(c: &mut Criterion) {
@@ -53,16 +51,27 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("seed000_10s_50khz");
     group.sample_size(10);
     group.throughput(Throughput::Elements(samples as u64));
-    group.bench_function("simulator", |b| {
-        b.iter(|| {
-            let mut sim = simulator();
-            let mut acc = 0.0;
-            for _ in 0..samples {
-                acc += sim.step().dte_m;
-            }
-            black_box(acc)
-        })
-    });
+    for (name, error) in [
+        ("simulator_default", None),
+        ("simulator_period_error_1pct", Some(0.01)),
+        ("simulator_period_error_4pct", Some(0.04)),
+        ("simulator_period_error_20pct", Some(0.2)),
+    ] {
+        eprintln!(
+            "{name}: {} sub-steps per sample",
+            simulator(error).substeps()
+        );
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let mut sim = simulator(error);
+                let mut acc = 0.0;
+                for _ in 0..samples {
+                    acc += sim.step().dte_m;
+                }
+                black_box(acc)
+            })
+        });
+    }
     group.bench_function("signal_generator", |b| {
         b.iter(|| {
             let path = TransferPath::new(
@@ -75,7 +84,7 @@ fn bench(c: &mut Criterion) {
             )
             .unwrap();
             let mut g = SignalGenerator::new(
-                simulator(),
+                simulator(None),
                 ForceMix::pinion_bearing(0.3),
                 path,
                 SensorNoise::new(0.05, 1).unwrap(),

@@ -325,7 +325,8 @@ fn halving_the_step_changes_dte_rms_by_less_than_half_a_percent() {
     let rms_change = rel(coarse.dte_rms_m, fine.dte_rms_m);
     assert!(rms_change < 0.005, "DTE RMS changed by {rms_change}");
     // The fluctuating part alone (the RMS is dominated by the static deflection): the step
-    // rule promises 1 % period error, so the standard deviation may move by about that much.
+    // rule keeps the mesh mode's period error below 1 %, so the standard deviation may move
+    // by about that much.
     let std_change = rel(coarse.dte_std_m, fine.dte_std_m);
     eprintln!("substeps {n}: rms change {rms_change:.3e}, std change {std_change:.3e}");
     assert!(std_change < 0.01, "DTE std changed by {std_change}");
@@ -355,7 +356,11 @@ fn dte_statistics_match_scipy_solve_ivp() {
             sc["speed_rpm"].as_f64().unwrap(),
             sc["load_nm"].as_f64().unwrap(),
         );
-        let config = SimulatorConfig::new(FS);
+        // The cross-check is of the equations: it runs at 1 % period error on the highest mode
+        // (4 sub-steps), the setting the tolerances below were derived for. The default 4 %
+        // step is covered by the halving test.
+        let mut config = SimulatorConfig::new(FS);
+        config.max_period_error = 0.01;
         let (got, lost, _) = if sc["mesh"] == "sin" {
             let mesh = sinusoidal_mesh(
                 sc["k_mean"].as_f64().unwrap(),
@@ -368,7 +373,7 @@ fn dte_statistics_match_scipy_solve_ivp() {
             dte_stats(params, rectangular_mesh(&params), drive, config, 0.3, 0.1)
         };
         // Tolerances: smooth forcing, Newmark error (period error <= 1 % on the highest mode,
-        // 0.2 % on the mesh mode) -> 0.5 % on the fluctuation; the rectangular wave switches
+        // 0.2 % on the mesh mode, whose response dominates the DTE) -> 0.5 % on the fluctuation; the rectangular wave switches
         // within one step (h / T_mesh = 0.3 %) -> 1 %; contact loss adds impacts whose timing
         // is resolved to one step -> 3 %. The mean is the static deflection in all cases.
         let (tol_mean, tol_fluct) = match name {
@@ -472,4 +477,73 @@ fn dte_statistics_of_an_offset_sine_match_closed_forms() {
     assert!(rel(s.dte_kurtosis, 1.5) < 1e-9);
     // SRA has no simple closed form for an offset sine: the direct two-pass sum.
     assert!(rel(s.dte_sra_m, (sqrt_sum / n as f64).powi(2)) < 1e-12);
+}
+
+#[test]
+fn faulty_tooth_recurs_once_per_revolution_through_a_speed_ramp() {
+    // Stiffness is looked up by pinion angle: a tooth 33 % softer over one mesh period starting
+    // at pinion angle 1 rad (mod 2 pi). Through a ramp 600 -> 3000 rpm the mesh deflection
+    // F/k is largest while that tooth is in mesh (the mesh frequency, 220 to 1100 Hz, stays
+    // below the 4.3 kHz mesh mode, so the response is nearly quasi-static), so the DTE maximum
+    // of each revolution falls in that angular window, allowing half a mesh period of lag.
+    let params = SpurPairParams::seed_000(BEARING_DAMPING, ZETA, 0.0);
+    let window = TAU / 22.0;
+    let mesh = ClosureMesh::new(
+        move |theta: f64| {
+            let a = theta.rem_euclid(TAU);
+            let k = if (1.0..1.0 + window).contains(&a) {
+                1.0e9
+            } else {
+                1.5e9
+            };
+            MeshState::without_contacts(k, 0.0)
+        },
+        1.5e9,
+        1.5e9,
+    )
+    .unwrap()
+    .with_pinion_teeth(22);
+    let drive = OperatingProfile::new(
+        SpeedProfile::Ramp {
+            start_rpm: 600.0,
+            end_rpm: 3000.0,
+            duration_s: 1.0,
+        },
+        TorqueProfile::Constant { torque_nm: 1000.0 },
+    )
+    .unwrap();
+    let mut sim = Simulator::new(
+        SpurPairModel::new(params).unwrap(),
+        mesh,
+        drive,
+        SimulatorConfig::new(FS),
+    )
+    .unwrap();
+    let mut revolution = 0i64;
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    let mut peaks = Vec::new();
+    for _ in 0..(FS as usize) {
+        let s = sim.step();
+        let rev = (s.pinion_angle_rad / TAU).floor() as i64;
+        if rev != revolution {
+            if revolution >= 1 {
+                peaks.push(best.1);
+            }
+            revolution = rev;
+            best = (f64::NEG_INFINITY, 0.0);
+        }
+        if s.dte_m > best.0 {
+            best = (s.dte_m, s.pinion_angle_rad.rem_euclid(TAU));
+        }
+    }
+    // 30 revolutions in the ramp (mean speed 1800 rpm for 1 s); the first and the last
+    // partial one are left out.
+    assert!(peaks.len() >= 27, "{} revolutions", peaks.len());
+    for angle in &peaks {
+        assert!(
+            (1.0..1.0 + 1.5 * window).contains(angle),
+            "DTE peak at {angle} rad, fault window 1 to {} rad",
+            1.0 + window
+        );
+    }
 }
