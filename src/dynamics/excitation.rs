@@ -19,7 +19,8 @@ pub const MAX_CONTACTS: usize = 3;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactPoint {
     /// Roll position of the contact along the line of action, measured from the tangent point of
-    /// the pinion base circle (m). The pitch point sits at `r_bp tan(alpha_w)`.
+    /// the pinion base circle (m), between 0 and the length of the line of action T1 T2. The
+    /// pitch point sits at `r_bp tan(alpha_w)`.
     pub roll_m: f64,
     /// Share of the mesh force carried by this pair (dimensionless, the shares sum to 1).
     pub load_share: f64,

@@ -135,9 +135,11 @@ pub enum DynamicsError {
     },
     /// The linearised model has a growing mode.
     #[error(
-        "the linearised model is unstable with friction coefficient {friction_coeff} and mesh damping ratio {mesh_damping_ratio}: a mode at {frequency_hz} Hz grows at {growth_rate_per_s} 1/s; lower the friction coefficient or raise the damping"
+        "the linearised model is unstable with mesh stiffness {mesh_stiffness_n_per_m} N/m, friction coefficient {friction_coeff} and mesh damping ratio {mesh_damping_ratio}: a mode at {frequency_hz} Hz grows at {growth_rate_per_s} 1/s; the mesh stiffness must be positive, the friction coefficient low and the damping not negative"
     )]
     Unstable {
+        /// The mesh stiffness of the linearisation (N/m).
+        mesh_stiffness_n_per_m: f64,
         /// The friction coefficient in use.
         friction_coeff: f64,
         /// The mesh damping ratio in use.

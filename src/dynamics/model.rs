@@ -254,9 +254,11 @@ impl SpurPairModel {
 
     /// Checks that the linearised model with friction is not unstable.
     ///
-    /// Friction couples the line-of-action motion into the off-line-of-action equations without
-    /// the reverse coupling, so the linearised matrices are not symmetric and a large friction
-    /// coefficient can make a mode grow. The check builds the first-order system with mesh
+    /// Friction makes the linearised matrices non-symmetric (`K = K_b + k w g^T`), so symmetry
+    /// no longer guarantees stability. The y motion does not feed back into the mesh
+    /// deflection, and a scan of mu in [0, 1) and contact rolls from -2 m to 3 m on the seed 000
+    /// pair found no growing mode, so for validated parameters this check is a safety net
+    /// against a bad stiffness (zero or negative) from an excitation. The check builds the first-order system with mesh
     /// stiffness `k`, mesh damping `c`, extra diagonal stiffness and damping `extra_k`,
     /// `extra_c` (the speed governor) and a single contact at `contact_roll_m`, and returns an
     /// error if any eigenvalue has a real part above `1e-6 max|lambda|` (a growth time constant
@@ -305,6 +307,7 @@ impl SpurPairModel {
         for eig in eigenvalues.iter() {
             if eig.re > 1e-6 * spectral_radius {
                 return Err(DynamicsError::Unstable {
+                    mesh_stiffness_n_per_m,
                     friction_coeff: mu,
                     mesh_damping_ratio: p.mesh_damping_ratio,
                     growth_rate_per_s: eig.re,

@@ -511,9 +511,12 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             z[i] = inv[i] * mesh.w[i];
             y[i] = a_free[i] - z[i] * force_pred;
         }
-        let gy = ga_free - dot(g, &z) * force_pred;
         let gz = dot(g, &z);
-        let scale = kappa * gy / (1.0 + kappa * gz);
+        let gy = ga_free - gz * force_pred;
+        // The reciprocal depends only on the mesh state, so it is computed off the chain that
+        // carries the state from step to step.
+        let inv_den = 1.0 / (1.0 + kappa * gz);
+        let scale = kappa * inv_den * gy;
         let ga_contact = gy - gz * scale;
         let force_contact = force_pred + kappa * ga_contact;
         let d_contact = d_pred + hh4 * ga_contact;

@@ -547,3 +547,25 @@ fn faulty_tooth_recurs_once_per_revolution_through_a_speed_ramp() {
         );
     }
 }
+
+#[test]
+fn stability_check_refuses_a_negative_mesh_stiffness() {
+    // A negative mesh stiffness (a stiffness table gone wrong) makes the torsional mode a
+    // divergence: k g^T M^-1 g < 0 gives a real positive eigenvalue. The check must refuse it
+    // and name the stiffness.
+    let params = SpurPairParams::seed_000(BEARING_DAMPING, ZETA, 0.05);
+    let model = SpurPairModel::new(params).unwrap();
+    let c = model.mesh_damping_n_s_per_m(1.5e9);
+    let roll = params.pitch_point_roll_m - 0.005;
+    let err = model
+        .check_linear_stability(-1.5e9, c, [0.0; DOF], [0.0; DOF], roll)
+        .unwrap_err();
+    assert!(matches!(err, DynamicsError::Unstable { .. }), "{err}");
+    assert!(err.to_string().contains("-1500000000 N/m"), "{err}");
+    // The same model with the positive stiffness is stable.
+    assert!(
+        model
+            .check_linear_stability(1.5e9, c, [0.0; DOF], [0.0; DOF], roll)
+            .is_ok()
+    );
+}
