@@ -46,6 +46,7 @@ pub struct MeshState {
 
 impl MeshState {
     /// A state without friction geometry (no contact point given): friction is then zero.
+    #[inline]
     pub fn without_contacts(stiffness_n_per_m: f64, static_te_m: f64) -> Self {
         Self {
             stiffness_n_per_m,
@@ -60,6 +61,7 @@ impl MeshState {
     }
 
     /// The pairs in contact.
+    #[inline]
     pub fn contacts(&self) -> &[ContactPoint] {
         &self.contacts[..self.contact_count]
     }
@@ -90,6 +92,7 @@ pub trait MeshExcitation {
 }
 
 impl<T: MeshExcitation + ?Sized> MeshExcitation for &T {
+    #[inline]
     fn at(&self, theta_p_rad: f64) -> MeshState {
         (**self).at(theta_p_rad)
     }
@@ -239,6 +242,7 @@ impl RectangularMesh {
     }
 
     /// Mesh cycle phase in [0, 1) at pinion angle `theta_p_rad`.
+    #[inline]
     fn phase(&self, theta_p_rad: f64) -> f64 {
         let cycles = theta_p_rad * self.cycles_per_rad;
         // Truncation instead of `floor` (a library call on baseline x86-64), then wrap.
@@ -252,6 +256,7 @@ impl RectangularMesh {
 }
 
 impl MeshExcitation for RectangularMesh {
+    #[inline]
     fn at(&self, theta_p_rad: f64) -> MeshState {
         let u = self.phase(theta_p_rad);
         let mut state;
@@ -331,6 +336,7 @@ impl<F: Fn(f64) -> MeshState> ClosureMesh<F> {
 }
 
 impl<F: Fn(f64) -> MeshState> MeshExcitation for ClosureMesh<F> {
+    #[inline]
     fn at(&self, theta_p_rad: f64) -> MeshState {
         (self.function)(theta_p_rad)
     }

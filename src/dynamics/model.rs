@@ -176,11 +176,13 @@ impl SpurPairModel {
     }
 
     /// The parameters the model was built from.
+    #[inline]
     pub fn params(&self) -> &SpurPairParams {
         &self.params
     }
 
     /// Diagonal of the mass matrix `[I_p, I_g, m_p, m_g, m_p, m_g]`.
+    #[inline]
     pub fn mass_diagonal(&self) -> [f64; DOF] {
         self.mass
     }
@@ -213,6 +215,7 @@ impl SpurPairModel {
 
     /// The mesh projection vector `g`: the deflection is `d = g . q - e` with
     /// `g = [r_bp, -r_bg, 1, -1, 0, 0]`.
+    #[inline]
     pub fn mesh_projection(&self) -> [f64; DOF] {
         [
             self.params.pinion_base_radius_m,
@@ -240,6 +243,7 @@ impl SpurPairModel {
     }
 
     /// Length of the line of action between the two base tangent points T1 T2 (m).
+    #[inline]
     pub fn line_of_action_length_m(&self) -> f64 {
         self.line_of_action_length_m
     }

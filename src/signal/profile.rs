@@ -56,6 +56,7 @@ pub struct OperatingProfile {
 }
 
 /// rad/s from rpm.
+#[inline]
 pub fn rad_per_s_from_rpm(speed_rpm: f64) -> f64 {
     speed_rpm * TAU / 60.0
 }
@@ -151,6 +152,7 @@ impl OperatingProfile {
     }
 
     /// Load torque on the gear at `time_s` (N m).
+    #[inline]
     pub fn load_torque_nm(&self, time_s: f64) -> f64 {
         match self.torque {
             TorqueProfile::Constant { torque_nm } => torque_nm,
@@ -164,6 +166,7 @@ impl OperatingProfile {
 }
 
 impl Drive for OperatingProfile {
+    #[inline]
     fn at(&self, time_s: f64) -> DriveState {
         let (angle, speed, accel) = match self.speed {
             SpeedProfile::Constant { speed_rpm } => {

@@ -26,6 +26,7 @@ impl Tachometer {
 
     /// Feeds the sample at `time_s` with pinion angle `angle_rad` (unwrapped) and appends the
     /// pulse times passed since the previous sample to `pulses_s`.
+    #[inline]
     pub fn push(&mut self, time_s: f64, angle_rad: f64, pulses_s: &mut Vec<f64>) {
         match self.previous {
             None => {

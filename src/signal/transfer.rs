@@ -43,6 +43,7 @@ impl ForceMix {
     }
 
     /// The weighted force of `sample` (N).
+    #[inline]
     pub fn force_n(&self, sample: &Sample) -> f64 {
         self.pinion_along * sample.pinion_bearing_force_n[0]
             + self.pinion_across * sample.pinion_bearing_force_n[1]
