@@ -77,6 +77,7 @@ mod excitation;
 mod model;
 mod simulator;
 mod stats;
+mod te;
 
 pub use excitation::{
     ClosureMesh, ConstantMesh, ContactPoint, MAX_CONTACTS, MeshExcitation, MeshState,
@@ -85,6 +86,7 @@ pub use excitation::{
 pub use model::{DOF, SpurPairModel, SpurPairParams, natural_frequencies_hz};
 pub use simulator::{Drive, DriveState, Sample, Simulator, SimulatorConfig};
 pub use stats::{DteAccumulator, DteStatistics};
+pub use te::{GeometricErrors, WithGeometricErrors};
 
 /// What can be wrong with the inputs of the dynamic model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -569,3 +569,88 @@ fn stability_check_refuses_a_negative_mesh_stiffness() {
             .is_ok()
     );
 }
+
+#[test]
+fn pinion_runout_appears_as_relative_rotation_once_per_revolution() {
+    // 10 um pinion runout at 1500 rpm (25 Hz), constant stiffness, governor off (balanced
+    // torques, free rotation: with the 5 Hz governor on, its damping torque at 25 Hz would add
+    // a mesh force of several newtons). 25 Hz is far below the 4.3 kHz mesh mode, so the mesh
+    // stays quasi-static: the inertia force m_e (2 pi 25)^2 E is about 0.4 N, 3e-10 m of extra
+    // deflection. The static TE is then taken up by rotation:
+    // r_bp phi_p - r_bg phi_g + x_p - x_g = e + F/k, so that combination oscillates at 25 Hz
+    // with amplitude E = 10 um (closed form), while the DTE stays at F/k.
+    use gearcm::dynamics::{GeometricErrors, WithGeometricErrors};
+    let params = SpurPairParams::seed_000(BEARING_DAMPING, ZETA, 0.0);
+    let errors = GeometricErrors {
+        pinion_runout_m: 10e-6,
+        pinion_runout_phase_rad: 0.3,
+        gear_runout_m: 0.0,
+        gear_runout_phase_rad: 0.0,
+        pinion_pitch_errors_m: vec![],
+        gear_pitch_errors_m: vec![],
+    };
+    let mesh =
+        WithGeometricErrors::new(ConstantMesh::new(1.5e9).unwrap(), errors, 22, 133).unwrap();
+    let model = SpurPairModel::new(params).unwrap();
+    let g = model.mesh_projection();
+    let mut config = SimulatorConfig::new(FS);
+    config.governor_bandwidth_hz = 0.0;
+    let mut sim = Simulator::new(model, mesh, profile(1500.0, 1000.0), config).unwrap();
+    for _ in 0..(0.2 * FS) as usize {
+        sim.step();
+    }
+    // Two whole revolutions (0.08 s).
+    let n = (0.08 * FS) as usize;
+    let mut rel_rotation = Vec::with_capacity(n);
+    let mut dte = DteAccumulator::new();
+    for _ in 0..n {
+        let s = sim.step();
+        let (q, _) = sim.state();
+        rel_rotation.push(g.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>());
+        dte.push(s.dte_m);
+    }
+    let (mut sn, mut cs) = (0.0, 0.0);
+    for (i, v) in rel_rotation.iter().enumerate() {
+        let phase = TAU * 25.0 * i as f64 / FS;
+        sn += v * phase.sin();
+        cs += v * phase.cos();
+    }
+    let amplitude = 2.0 * (sn * sn + cs * cs).sqrt() / n as f64;
+    // 1e-3: the quasi-static corrections above are below 1e-4 of E; the start-up transient of
+    // the mesh mode (zeta 0.07 at 4.3 kHz) has decayed by 0.2 s.
+    assert!(rel(amplitude, 10e-6) < 1e-3, "{amplitude}");
+    let stats = dte.statistics().unwrap();
+    let static_deflection = 1000.0 / params.gear_base_radius_m / 1.5e9;
+    assert!(
+        rel(stats.dte_mean_m, static_deflection) < 1e-3,
+        "{}",
+        stats.dte_mean_m
+    );
+    assert!(
+        stats.dte_std_m < 1e-3 * static_deflection,
+        "{}",
+        stats.dte_std_m
+    );
+}
+
+#[test]
+fn pitch_error_table_is_indexed_by_tooth_in_mesh() {
+    use gearcm::dynamics::{GeometricErrors, WithGeometricErrors};
+    // Pinion tooth j carries pitch error j um; gear teeth none. Mesh cycle n (pinion angle
+    // in [2 pi n / 22, 2 pi (n+1) / 22)) uses pinion tooth n mod 22 (definition in the docs).
+    let errors = GeometricErrors {
+        pinion_runout_m: 0.0,
+        pinion_runout_phase_rad: 0.0,
+        gear_runout_m: 0.0,
+        gear_runout_phase_rad: 0.0,
+        pinion_pitch_errors_m: (0..22).map(|j| j as f64 * 1e-6).collect(),
+        gear_pitch_errors_m: vec![],
+    };
+    let mesh =
+        WithGeometricErrors::new(ConstantMesh::new(1.5e9).unwrap(), errors, 22, 133).unwrap();
+    let period = TAU / 22.0;
+    for n in [0usize, 5, 21, 22, 27, 22 * 7 + 3] {
+        let e = mesh.at(period * (n as f64 + 0.5)).static_te_m;
+        assert!((e - (n % 22) as f64 * 1e-6).abs() < 1e-15, "cycle {n}: {e}");
+    }
+}
