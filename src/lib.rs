@@ -11,10 +11,10 @@
 //! with a unit suffix on each key (`module_mm`, `speed_rpm`).
 
 pub mod cli;
-pub mod geometry;
-pub mod stiffness;
 pub mod dynamics;
+pub mod geometry;
 pub mod signal;
+pub mod stiffness;
 
 pub mod io;
 

@@ -350,3 +350,30 @@ impl<F: Fn(f64) -> MeshState> MeshExcitation for ClosureMesh<F> {
         self.pinion_teeth
     }
 }
+
+/// The potential-energy mesh model, tabulated over its period of repetition
+/// ([`crate::stiffness::MeshTable`]): stiffness and static transmission error by pinion angle,
+/// contacts (roll, load share) for the friction direction.
+impl MeshExcitation for crate::stiffness::MeshTable {
+    #[inline]
+    fn at(&self, theta_p_rad: f64) -> MeshState {
+        let row = crate::stiffness::MeshTable::at(self, theta_p_rad);
+        let mut state = MeshState::without_contacts(row.stiffness_n_per_m, row.static_te_m);
+        state.static_te_slope_m_per_rad = row.static_te_slope_m_per_rad;
+        let n = row.contact_count.min(MAX_CONTACTS);
+        for (slot, &(roll_m, load_share)) in state.contacts.iter_mut().zip(&row.contacts[..n]) {
+            *slot = ContactPoint { roll_m, load_share };
+        }
+        state.contact_count = n;
+        state
+    }
+    fn mean_stiffness_n_per_m(&self) -> f64 {
+        self.mean_n_per_m()
+    }
+    fn max_stiffness_n_per_m(&self) -> f64 {
+        self.max_n_per_m()
+    }
+    fn pinion_teeth(&self) -> Option<u32> {
+        Some(crate::stiffness::MeshTable::pinion_teeth(self))
+    }
+}

@@ -24,6 +24,8 @@ pub struct TableRow {
     pub stiffness_n_per_m: f64,
     /// Static transmission error along the line of action (m).
     pub static_te_m: f64,
+    /// Its slope with pinion angle (m/rad), from the interpolation segment.
+    pub static_te_slope_m_per_rad: f64,
     /// Roll coordinate (m) and load share of the loaded pairs, newest first.
     pub contacts: [(f64, f64); TABLE_CONTACTS],
     /// Number of valid contacts.
@@ -111,6 +113,7 @@ impl MeshTable {
         row.stiffness_n_per_m =
             a.stiffness_n_per_m + f * (b.stiffness_n_per_m - a.stiffness_n_per_m);
         row.static_te_m = a.static_te_m + f * (b.static_te_m - a.static_te_m);
+        row.static_te_slope_m_per_rad = (b.static_te_m - a.static_te_m) / self.step_rad;
         row
     }
 
