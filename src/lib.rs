@@ -11,6 +11,8 @@
 //! with a unit suffix on each key (`module_mm`, `speed_rpm`).
 
 pub mod cli;
+pub mod features;
+pub mod spectrum;
 
 /// The version written into every generated file's metadata.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

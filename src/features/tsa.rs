@@ -1,0 +1,474 @@
+//! Time-synchronous averaging (TSA) and the gear signals and metrics derived from it.
+
+use super::FeatureError;
+use super::time::{EvenMoments, even_moments, ratio};
+use crate::spectrum::FftPlans;
+use realfft::num_complex::Complex;
+
+/// A time-synchronous average: one revolution of a shaft on `L` equal angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tsa {
+    /// The averaged revolution, `L` samples at angles `2 pi j / L`, `j = 0..L-1`, from the pulse.
+    pub signal: Vec<f64>,
+    /// Revolutions averaged `K`.
+    pub revolutions_used: usize,
+    /// Revolutions left out because a sample they need is NaN or infinite.
+    pub revolutions_skipped: usize,
+}
+
+/// Keys' cubic convolution kernel with `a = -1/2` (Catmull-Rom) at position `u` (in samples).
+///
+/// For `u = i + mu`, `0 <= mu < 1`, the value is
+/// `x[i-1] (-mu^3 + 2mu^2 - mu)/2 + x[i] (3mu^3 - 5mu^2 + 2)/2 + x[i+1] (-3mu^3 + 4mu^2 + mu)/2`
+/// `+ x[i+2] (mu^3 - mu^2)/2`; it passes through the samples and reproduces quadratics exactly.
+/// Indices outside the slice are clamped to its ends.
+#[inline]
+fn keys_cubic(x: &[f64], u: f64) -> f64 {
+    let fl = u.floor();
+    let mu = u - fl;
+    let i = fl as isize;
+    let n = x.len() as isize;
+    let (a, b, c, d) = if i >= 1 && i + 2 < n {
+        let i = i as usize;
+        (x[i - 1], x[i], x[i + 1], x[i + 2])
+    } else {
+        let at = |k: isize| x[k.clamp(0, n - 1) as usize];
+        (at(i - 1), at(i), at(i + 1), at(i + 2))
+    };
+    let mu2 = mu * mu;
+    let mu3 = mu2 * mu;
+    0.5 * (a * (-mu3 + 2.0 * mu2 - mu)
+        + b * (3.0 * mu3 - 5.0 * mu2 + 2.0)
+        + c * (-3.0 * mu3 + 4.0 * mu2 + mu)
+        + d * (mu3 - mu2))
+}
+
+pub(crate) fn check_pulses(pulse_times_s: &[f64]) -> Result<(), FeatureError> {
+    if pulse_times_s.len() < 2 {
+        return Err(FeatureError::TooFewPulses {
+            count: pulse_times_s.len(),
+        });
+    }
+    for (i, w) in pulse_times_s.windows(2).enumerate() {
+        if !(w[0].is_finite() && w[1].is_finite() && w[1] > w[0]) {
+            return Err(FeatureError::PulseOrder {
+                index: i + 1,
+                previous_s: w[0],
+                time_s: w[1],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Accumulates the TSA of `x` into `out` (its length is `L`), using `rev` (length `L`) as
+/// scratch; returns `(used, skipped)`. `out` is NaN when no revolution was usable.
+pub(crate) fn tsa_into(
+    x: &[f64],
+    sample_rate_hz: f64,
+    pulse_times_s: &[f64],
+    out: &mut [f64],
+    rev: &mut [f64],
+) -> (usize, usize) {
+    let l = out.len();
+    out.fill(0.0);
+    if x.is_empty() {
+        out.fill(f64::NAN);
+        return (0, 0);
+    }
+    let t_last = (x.len() - 1) as f64 / sample_rate_hz;
+    let (mut used, mut skipped) = (0, 0);
+    for w in pulse_times_s.windows(2) {
+        let (t0, t1) = (w[0], w[1]);
+        if t0 < 0.0 || t1 > t_last {
+            continue;
+        }
+        let u0 = t0 * sample_rate_hz;
+        let du = (t1 - t0) * sample_rate_hz / l as f64;
+        let mut finite = true;
+        for (j, r) in rev.iter_mut().enumerate() {
+            let v = keys_cubic(x, u0 + j as f64 * du);
+            finite &= v.is_finite();
+            *r = v;
+        }
+        if finite {
+            for (o, r) in out.iter_mut().zip(rev.iter()) {
+                *o += r;
+            }
+            used += 1;
+        } else {
+            skipped += 1;
+        }
+    }
+    if used == 0 {
+        out.fill(f64::NAN);
+    } else {
+        let inv = 1.0 / used as f64;
+        out.iter_mut().for_each(|o| *o *= inv);
+    }
+    (used, skipped)
+}
+
+/// Time-synchronous average of `x` over the revolutions marked by `pulse_times_s`.
+///
+/// `x[n]` is sampled at `t = n / fs` (s, the first sample at 0); `pulse_times_s` are strictly
+/// increasing times of one pulse per revolution of the shaft under test, on the same clock. Each
+/// revolution `[t_k, t_{k+1}]` lying within the samples is resampled at the `L = points_per_rev`
+/// times `t_k + (j/L)(t_{k+1} - t_k)` (the speed taken as constant within a revolution) by
+/// Keys' cubic convolution (Catmull-Rom, `a = -1/2`; Keys 1981, IEEE Trans. ASSP 29(6)): exact
+/// at the samples, its gain at a frequency `f` falls below 1 by about `(2 pi f / fs)^4 / 16`
+/// (0.6 % at `fs/10`), where linear interpolation would lose `(2 pi f/fs)^2 / 6` (6.6 %).
+/// The `K` revolutions are then averaged: `tsa[j] = (1/K) sum_k x_k(j)`. Components that are
+/// not synchronous with the shaft fall by about `sqrt(K)` in amplitude (noise) or more
+/// (a line at a fractional order).
+///
+/// Revolutions that need a NaN or infinite sample are skipped and counted.
+///
+/// ```
+/// use gearcm::features::tsa;
+/// let fs = 1000.0;
+/// let x: Vec<f64> = (0..1000).map(|n| (2.0 * std::f64::consts::PI * 10.0 * n as f64 / fs).sin()).collect();
+/// let pulses: Vec<f64> = (0..10).map(|k| k as f64 * 0.1).collect();
+/// let avg = tsa(&x, fs, &pulses, 100).unwrap();
+/// assert_eq!(avg.revolutions_used, 9);
+/// assert!(tsa(&x, fs, &[0.5], 100).is_err()); // one pulse marks no revolution
+/// ```
+pub fn tsa(
+    x: &[f64],
+    sample_rate_hz: f64,
+    pulse_times_s: &[f64],
+    points_per_rev: usize,
+) -> Result<Tsa, FeatureError> {
+    if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
+        return Err(FeatureError::SampleRate { sample_rate_hz });
+    }
+    if points_per_rev < MIN_POINTS_PER_REV {
+        return Err(FeatureError::PointsPerRev {
+            points: points_per_rev,
+            min: MIN_POINTS_PER_REV,
+        });
+    }
+    check_pulses(pulse_times_s)?;
+    let mut signal = vec![0.0; points_per_rev];
+    let mut rev = vec![0.0; points_per_rev];
+    let (used, skipped) = tsa_into(x, sample_rate_hz, pulse_times_s, &mut signal, &mut rev);
+    if used == 0 {
+        return Err(FeatureError::NoRevolution {
+            samples: x.len(),
+            duration_s: x.len() as f64 / sample_rate_hz,
+            skipped,
+        });
+    }
+    Ok(Tsa {
+        signal,
+        revolutions_used: used,
+        revolutions_skipped: skipped,
+    })
+}
+
+/// The fewest points per revolution a TSA accepts.
+pub const MIN_POINTS_PER_REV: usize = 16;
+
+/// Pulse times of a second shaft derived from the pulses of the first.
+///
+/// `pulse_times_s` mark one revolution of the first shaft each; the second shaft turns once every
+/// `ratio` revolutions of the first (for the gear of a pair driven by a pinion with one pulse per
+/// pinion revolution, `ratio = z_gear / z_pinion`). The first shaft's angle is taken as linear in
+/// time between its pulses; the second shaft's pulses are at first-shaft revolutions
+/// `0, ratio, 2 ratio, ...` counted from the first pulse, as far as the pulses reach.
+pub fn derived_pulse_times(pulse_times_s: &[f64], ratio: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    if pulse_times_s.len() < 2 || !(ratio.is_finite() && ratio > 0.0) {
+        return out;
+    }
+    let last = (pulse_times_s.len() - 1) as f64;
+    let mut j = 0usize;
+    loop {
+        let p = j as f64 * ratio;
+        if p > last + 1e-12 {
+            break;
+        }
+        let i = (p.floor() as usize).min(pulse_times_s.len() - 2);
+        let frac = p - i as f64;
+        out.push(pulse_times_s[i] + frac * (pulse_times_s[i + 1] - pulse_times_s[i]));
+        j += 1;
+    }
+    out
+}
+
+/// Which orders of a one-revolution TSA are regular, and which are the mesh sidebands.
+///
+/// On the FFT of an `L`-point TSA of one revolution, bin `k` is shaft order `k`. With `z` the
+/// tooth count of the gear on the shaft (`mesh_order`) and `S = shaft_orders`:
+///
+/// - regular signal: orders `1..=S` and the mesh orders `h z`, `h >= 1`, kept; all else zeroed;
+/// - residual signal: the TSA with DC, orders `1..=S` and the mesh orders zeroed;
+/// - difference signal: the residual with the first-order sidebands `h z - 1`, `h z + 1` zeroed too.
+///
+/// Zeroing exact bins keeps every other order untouched, in amplitude and phase. Without a
+/// tooth count (`mesh_order = None`) only DC and orders `1..=S` are removed: the difference
+/// signal is then the residual, and mesh-based metrics are not computed.
+/// `S = 3` by default (unbalance, misalignment and bent-shaft orders); the literature varies
+/// (Lebold et al. 2000 keep "the shaft frequency and its harmonics" without a number).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OrderSpec {
+    /// Tooth count of the gear on the shaft under test, if known (its mesh order).
+    pub mesh_order: Option<usize>,
+    /// Shaft orders `1..=S` counted as regular.
+    pub shaft_orders: usize,
+    /// Sideband orders on each side of the primary mesh order used for the NB4 envelope band.
+    pub envelope_half_width_orders: usize,
+}
+
+impl Default for OrderSpec {
+    fn default() -> Self {
+        Self {
+            mesh_order: None,
+            shaft_orders: 3,
+            envelope_half_width_orders: 6,
+        }
+    }
+}
+
+/// The gear-condition metrics of one shaft's TSA.
+///
+/// With `tsa` the TSA, `A(k) = 2 |X_k| / L` the amplitude of order `k` on its FFT, `z` the mesh
+/// order, `d` the difference, `r` the residual and `g` the regular signal (see [`OrderSpec`]):
+///
+/// - `fm0 = (max tsa - min tsa) / sum_{h: h z <= L/2} A(h z)` (Stewart 1977; all mesh harmonics
+///   below the TSA's Nyquist order);
+/// - `fm4 = kurtosis(d)`, `m6a = N^2 sum d^6 / (sum d^2)^3`, `m8a = N^3 sum d^8/(sum d^2)^4`
+///   (mean removed; see [`EvenMoments`]);
+/// - `energy_ratio = rms(d) / rms(g)`;
+/// - `sideband_index[h-1] = (A(h z - 1) + A(h z + 1)) / 2` and
+///   `sideband_level_factor[h-1] = (A(h z - 1) + A(h z + 1)) / std(tsa)`, `h = 1, 2, 3`;
+/// - the residual's and the band envelope's variance and fourth moment, from which NA4 and NB4
+///   are formed over a run ([`super::Na4State`]).
+///
+/// The envelope is `|b + i H(b)|` with `b` the TSA band-passed (by bin zeroing) to orders
+/// `z - W ..= z + W` (`W = envelope_half_width_orders`) and `H` the Hilbert transform.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShaftMetrics {
+    /// Points per revolution `L`.
+    pub points_per_rev: usize,
+    /// RMS of the TSA (units).
+    pub tsa_rms: f64,
+    /// Population standard deviation of the TSA (units).
+    pub tsa_std: f64,
+    /// FM0; `None` without a mesh order.
+    pub fm0: Option<f64>,
+    /// Moments of the difference signal (FM4 = `difference.kurtosis`).
+    pub difference: EvenMoments,
+    /// Moments of the residual signal.
+    pub residual: EvenMoments,
+    /// Moments of the band envelope; `None` without a mesh order.
+    pub envelope: Option<EvenMoments>,
+    /// RMS of the difference over RMS of the regular signal.
+    pub energy_ratio: f64,
+    /// Mesh harmonic amplitudes `A(h z)`, `h = 1, 2, 3`, on the TSA (units).
+    pub mesh_amplitude: [Option<f64>; 3],
+    /// Sideband index per mesh harmonic (units).
+    pub sideband_index: [Option<f64>; 3],
+    /// Sideband level factor per mesh harmonic.
+    pub sideband_level_factor: [Option<f64>; 3],
+}
+
+/// Buffers reused between calls of [`shaft_metrics_with`].
+#[derive(Debug, Default)]
+pub(crate) struct TsaWork {
+    input: Vec<f64>,
+    bins: Vec<Complex<f64>>,
+    masked: Vec<Complex<f64>>,
+    regular: Vec<f64>,
+    residual: Vec<f64>,
+    difference: Vec<f64>,
+    band: Vec<f64>,
+    quadrature: Vec<f64>,
+}
+
+/// The regular, residual and difference signals of a one-revolution TSA (see [`OrderSpec`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearSignals {
+    /// Regular signal (units).
+    pub regular: Vec<f64>,
+    /// Residual signal (units).
+    pub residual: Vec<f64>,
+    /// Difference signal (units).
+    pub difference: Vec<f64>,
+}
+
+/// The regular, residual and difference signals of `tsa` (allocating; see [`OrderSpec`]).
+pub fn gear_signals(tsa: &[f64], spec: &OrderSpec) -> GearSignals {
+    let mut plans = FftPlans::new();
+    let mut work = TsaWork::default();
+    split_orders(tsa, spec, &mut plans, &mut work);
+    GearSignals {
+        regular: work.regular,
+        residual: work.residual,
+        difference: work.difference,
+    }
+}
+
+/// The metrics of `tsa` (allocating; see [`ShaftMetrics`]).
+pub fn shaft_metrics(tsa: &[f64], spec: &OrderSpec) -> ShaftMetrics {
+    let mut plans = FftPlans::new();
+    let mut work = TsaWork::default();
+    shaft_metrics_with(tsa, spec, &mut plans, &mut work)
+}
+
+/// Nearest mesh harmonic `h >= 1` to order `k` and the offset `k - h z`.
+fn mesh_offset(k: usize, z: usize) -> (usize, isize) {
+    let h = ((k as f64 / z as f64).round() as usize).max(1);
+    (h, k as isize - (h * z) as isize)
+}
+
+fn is_regular(k: usize, spec: &OrderSpec) -> bool {
+    (1..=spec.shaft_orders).contains(&k)
+        || spec
+            .mesh_order
+            .is_some_and(|z| k > 0 && k.is_multiple_of(z))
+}
+
+fn is_first_sideband(k: usize, spec: &OrderSpec) -> bool {
+    spec.mesh_order.is_some_and(|z| {
+        let (_, off) = mesh_offset(k, z);
+        k > 0 && off.abs() == 1
+    })
+}
+
+/// Fills `work.bins` with the TSA spectrum and `work.regular/residual/difference`.
+fn split_orders(tsa: &[f64], spec: &OrderSpec, plans: &mut FftPlans, work: &mut TsaWork) {
+    let l = tsa.len();
+    let nb = l / 2 + 1;
+    work.input.clear();
+    work.input.extend_from_slice(tsa);
+    work.bins.resize(nb, Complex::new(0.0, 0.0));
+    plans.rfft(&mut work.input, &mut work.bins);
+    let scale = 1.0 / l as f64;
+    let zero = Complex::new(0.0, 0.0);
+    for (which, out) in [
+        (0u8, &mut work.regular),
+        (1u8, &mut work.residual),
+        (2u8, &mut work.difference),
+    ] {
+        work.masked.clear();
+        work.masked
+            .extend(work.bins.iter().enumerate().map(|(k, &b)| {
+                let reg = is_regular(k, spec);
+                let keep = match which {
+                    0 => reg,
+                    1 => k > 0 && !reg,
+                    _ => k > 0 && !reg && !is_first_sideband(k, spec),
+                };
+                if keep { b * scale } else { zero }
+            }));
+        out.resize(l, 0.0);
+        plans.irfft(&mut work.masked, out);
+    }
+}
+
+/// The metrics of `tsa`, reusing FFT plans and buffers.
+pub(crate) fn shaft_metrics_with(
+    tsa: &[f64],
+    spec: &OrderSpec,
+    plans: &mut FftPlans,
+    work: &mut TsaWork,
+) -> ShaftMetrics {
+    let l = tsa.len();
+    split_orders(tsa, spec, plans, work);
+    let nb = l / 2 + 1;
+    let amp = |k: usize| -> Option<f64> {
+        if k == 0 || k >= nb {
+            return None;
+        }
+        let c = if l.is_multiple_of(2) && k == l / 2 {
+            1.0
+        } else {
+            2.0
+        };
+        Some(c * work.bins[k].norm() / l as f64)
+    };
+    let n = l as f64;
+    let mean = tsa.iter().sum::<f64>() / n;
+    let tsa_rms = (tsa.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
+    let tsa_std = (tsa.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let (lo, hi) = tsa
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let difference = even_moments(&work.difference);
+    let residual = even_moments(&work.residual);
+    let regular_rms = (work.regular.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
+    let energy_ratio = ratio(difference.variance.sqrt(), regular_rms);
+
+    let mut fm0 = None;
+    let mut mesh_amplitude = [None; 3];
+    let mut sideband_index = [None; 3];
+    let mut sideband_level_factor = [None; 3];
+    let mut envelope = None;
+    if let Some(z) = spec.mesh_order {
+        let sum_mesh: f64 = (1..)
+            .map(|h| h * z)
+            .take_while(|&k| k < nb)
+            .filter_map(amp)
+            .sum();
+        if sum_mesh > 0.0 {
+            fm0 = Some((hi - lo) / sum_mesh);
+        }
+        for h in 1..=3 {
+            mesh_amplitude[h - 1] = amp(h * z);
+            if let (Some(a), Some(b)) = (amp(h * z - 1), amp(h * z + 1)) {
+                sideband_index[h - 1] = Some((a + b) / 2.0);
+                sideband_level_factor[h - 1] = (tsa_std > 0.0).then(|| (a + b) / tsa_std);
+            }
+        }
+        let top = if l.is_multiple_of(2) { nb - 2 } else { nb - 1 };
+        let k_lo = z.saturating_sub(spec.envelope_half_width_orders).max(1);
+        let k_hi = (z + spec.envelope_half_width_orders).min(top);
+        if k_lo <= k_hi {
+            let scale = 1.0 / n;
+            let zero = Complex::new(0.0, 0.0);
+            for quad in [false, true] {
+                work.masked.clear();
+                work.masked
+                    .extend(work.bins.iter().enumerate().map(|(k, &b)| {
+                        if (k_lo..=k_hi).contains(&k) {
+                            // The Hilbert transform multiplies positive frequencies by -i.
+                            if quad {
+                                Complex::new(b.im, -b.re) * scale
+                            } else {
+                                b * scale
+                            }
+                        } else {
+                            zero
+                        }
+                    }));
+                let out = if quad {
+                    &mut work.quadrature
+                } else {
+                    &mut work.band
+                };
+                out.resize(l, 0.0);
+                plans.irfft(&mut work.masked, out);
+            }
+            for (b, q) in work.band.iter_mut().zip(&work.quadrature) {
+                *b = b.hypot(*q);
+            }
+            envelope = Some(even_moments(&work.band));
+        }
+    }
+    ShaftMetrics {
+        points_per_rev: l,
+        tsa_rms,
+        tsa_std,
+        fm0,
+        difference,
+        residual,
+        envelope,
+        energy_ratio,
+        mesh_amplitude,
+        sideband_index,
+        sideband_level_factor,
+    }
+}
