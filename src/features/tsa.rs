@@ -115,9 +115,11 @@ pub(crate) fn tsa_into(
 /// increasing times of one pulse per revolution of the shaft under test, on the same clock. Each
 /// revolution `[t_k, t_{k+1}]` lying within the samples is resampled at the `L = points_per_rev`
 /// times `t_k + (j/L)(t_{k+1} - t_k)` (the speed taken as constant within a revolution) by
-/// Keys' cubic convolution (Catmull-Rom, `a = -1/2`; Keys 1981, IEEE Trans. ASSP 29(6)): exact
-/// at the samples, its gain at a frequency `f` falls below 1 by about `(2 pi f / fs)^4 / 16`
-/// (0.6 % at `fs/10`), where linear interpolation would lose `(2 pi f/fs)^2 / 6` (6.6 %).
+/// Keys' cubic convolution (Catmull-Rom, `a = -1/2`; Keys 1981, IEEE Trans. ASSP 29(6)):
+/// exact at the samples and third-order accurate. On a unit sinusoid of `w = 2 pi f / fs`
+/// rad/sample its error is `w^3 mu (1 - mu)(1 - 2 mu)/6 + O(w^4)` at fraction `mu` between
+/// samples, at most about `w^3 / (36 sqrt 3)` (0.4 % at `fs/10`), where linear interpolation
+/// reaches `w^2 / 8` (4.9 %).
 /// The `K` revolutions are then averaged: `tsa[j] = (1/K) sum_k x_k(j)`. Components that are
 /// not synchronous with the shaft fall by about `sqrt(K)` in amplitude (noise) or more
 /// (a line at a fractional order).

@@ -1,1 +1,3 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
+
+mod features;
