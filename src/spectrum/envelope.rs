@@ -107,10 +107,10 @@ impl EnvelopeAnalyzer {
 
     /// The envelope and envelope spectrum of `x` in the band `low_hz..=high_hz`, into `out`.
     ///
-    /// Fails when `x` is not `len` samples long, when the band holds no bin strictly between
-    /// DC and Nyquist, or (as [`SpectrumError::InputLength`] cannot say it) returns
-    /// `Ok(false)` without touching `out` when `x` holds a NaN or infinite sample: an envelope
-    /// through a gap would be invented data.
+    /// Returns `Ok(true)` with `out` filled; `Ok(false)`, leaving `out` untouched, when `x`
+    /// holds a NaN or infinite sample (an envelope through a gap would be invented data). Fails
+    /// when `x` is not `len` samples long or the band holds no bin strictly between DC and
+    /// Nyquist.
     pub fn compute(
         &mut self,
         x: &[f64],

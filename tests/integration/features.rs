@@ -30,6 +30,11 @@ mod tolerance {
     /// O(u log2 M) of the largest bin (1e-15); pocketfft and RustFFT order their operations
     /// differently. 1e-9 is far below any window, scaling or segmenting error (>= 1e-3).
     pub const WELCH_VS_SCIPY: f64 = 1e-9;
+    /// Rust against the numpy/scipy re-implementation of the full set (features_bench.py):
+    /// the same formulas in float64, with FFTs (pocketfft, RustFFT) and sums in different
+    /// orders (1e-13 relative on the lines); Hann interpolation and the moment ratios amplify
+    /// that by a few units at most. 1e-9 still catches any change of definition.
+    pub const FULL_VS_NUMPY: f64 = 1e-9;
     /// Statistical tests: five standard errors (a false alarm once in 1.7 million runs; the
     /// seeds are fixed, so a pass is reproducible).
     pub const SIGMAS: f64 = 5.0;
@@ -295,6 +300,56 @@ fn welch_matches_scipy_reference() {
         checked += 1;
     }
     assert_eq!(checked, 3);
+}
+
+#[test]
+fn full_set_matches_numpy_reimplementation() {
+    // reference.json "gear_windows": every window of the gear signal through
+    // tests/python/features_bench.py's `full_set` (numpy/scipy, written independently of the
+    // Rust code from the same definitions), NA4/NB4 accumulated over the run of four windows.
+    let reference = load_reference();
+    let fs = reference["sample_rate_hz"].as_f64().unwrap();
+    let g = &reference["gear_windows"];
+    let n = g["window_len"].as_u64().unwrap() as usize;
+    let windows = g["windows"].as_array().unwrap();
+    assert_eq!(windows.len(), 4);
+    let x = load_signal("gear.f64");
+    let mut ex = Extractor::new(fs, n, ExtractorConfig::for_window(fs, n)).unwrap();
+    let kin = Kinematics::new(
+        Some(22),
+        Some(133),
+        SpeedSource::Constant {
+            pinion_shaft_hz: 25.0,
+        },
+    )
+    .unwrap();
+    let mut run = RunState::default();
+    let mut compared = 0;
+    for (i, want) in windows.iter().enumerate() {
+        let f = ex
+            .extract(&x[i * n..(i + 1) * n], (i * n) as f64 / fs, &kin, &mut run)
+            .unwrap();
+        let cols = f.columns();
+        for (key, value) in want.as_object().unwrap() {
+            let got = cols
+                .iter()
+                .find(|(name, _)| name == key)
+                .unwrap_or_else(|| panic!("no column {key}"))
+                .1;
+            match got {
+                Column::Float(v) => assert_rel(
+                    some(v, key),
+                    value.as_f64().unwrap(),
+                    tolerance::FULL_VS_NUMPY,
+                    &format!("window {i} {key}"),
+                ),
+                Column::Count(v) => assert_eq!(v, value.as_u64().unwrap(), "window {i} {key}"),
+                Column::Text(t) => panic!("{key} is text {t}"),
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 4 * 40, "compared {compared} values");
 }
 
 // ------------------------------------------------------------------------ spectrum: closed forms

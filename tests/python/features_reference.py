@@ -10,7 +10,9 @@ Run from the repository root (versions pinned in tests/python/requirements.txt):
     python3 tests/python/features_reference.py
 
 Writes tests/data/features/<name>.f64 (raw little-endian float64 samples) and
-tests/data/features/reference.json.
+tests/data/features/reference.json. The latter also holds, under "gear_windows", the full
+feature set of the gear signal per window from the numpy/scipy re-implementation in
+features_bench.py (imported from this folder).
 
 Definitions (gearcm docs, REFERENCES.md section 5):
   rms = sqrt(mean x^2); sra = mean(sqrt|x|)^2; ppv = max - min; peak = max|x|;
@@ -140,6 +142,20 @@ def main():
         if m is not None:
             entry["welch"] = welch(x, m)
         ref["signals"][name] = entry
+    # The full feature set of the gear signal, window by window, from the numpy/scipy
+    # re-implementation in features_bench.py (constant pinion speed, 22/133 teeth, windows of
+    # 16,384 samples, NA4/NB4 accumulated over the four windows).
+    from features_bench import WINDOW, Run, full_set
+
+    gear = np.fromfile(os.path.join(DATA, "gear.f64"), dtype="<f8")
+    run = Run()
+    ref["gear_windows"] = {
+        "window_len": WINDOW,
+        "windows": [
+            {k: (v if isinstance(v, int) else float(v)) for k, v in full_set(w, run).items()}
+            for w in (gear[i * WINDOW:(i + 1) * WINDOW] for i in range(gear.size // WINDOW))
+        ],
+    }
     with open(os.path.join(DATA, "reference.json"), "w") as fh:
         json.dump(ref, fh, indent=1)
         fh.write("\n")
