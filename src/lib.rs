@@ -12,8 +12,10 @@
 
 pub mod cli;
 pub mod dynamics;
+pub mod features;
 pub mod geometry;
 pub mod signal;
+pub mod spectrum;
 pub mod stiffness;
 
 pub mod io;

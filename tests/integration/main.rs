@@ -2,6 +2,7 @@
 
 mod cli;
 mod dynamics;
+mod features;
 mod geometry;
 mod mcap_io;
 mod signal;
