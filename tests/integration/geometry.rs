@@ -339,3 +339,25 @@ fn fzg_type_c_geometry_matches_its_published_dimensions() {
         p.gear.tip_radius_m
     );
 }
+
+#[test]
+fn straight_root_model_keeps_the_base_thickness_below_the_base_circle() {
+    // Chen and Shao 2011 simplification: below the base circle the flank is a straight line of
+    // constant half-thickness r_b sin a2 (closed form), down to the root circle.
+    let mut spec = steel_pair(22, 60, 5.0, 20.0, 0.0, 0.0, 1.0);
+    spec.root_model = gearcm::geometry::RootModel::StraightBelowBase;
+    let p = build(spec);
+    let g = &p.pinion;
+    assert!(g.root_radius_m < g.base_radius_m);
+    let h_b = g.base_radius_m * g.half_base_angle_rad.sin();
+    for t in [0.0, 0.3, 0.7, 1.0] {
+        let (_, h) = g.profile.fillet_point(t);
+        assert!((h - h_b).abs() < EXACT, "t {t}");
+    }
+    let (x0, h0) = g.profile.root_point();
+    assert!(((x0 * x0 + h0 * h0).sqrt() - g.root_radius_m).abs() < GEOMETRY_M);
+    // With the root above the base circle (z = 60 > 41) the involute reaches the root circle.
+    let q = &p.gear;
+    assert!(q.root_radius_m > q.base_radius_m && !q.profile.has_fillet());
+    assert!((q.profile.form_radius_m - q.root_radius_m).abs() < EXACT);
+}
