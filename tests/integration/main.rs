@@ -2,6 +2,7 @@
 
 mod cli;
 mod dynamics;
+mod dynamics_study;
 mod features;
 mod geometry;
 mod mcap_io;

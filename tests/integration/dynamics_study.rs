@@ -1,0 +1,102 @@
+//! Seed 000 Table 2 physics with the potential-energy mesh: the dynamic transmission error of
+//! the seed pair for pinion shifts 0..0.5 at damping ratios 0.07..0.10.
+
+use gearcm::dynamics::{DteAccumulator, Simulator, SimulatorConfig, SpurPairModel, SpurPairParams};
+use gearcm::geometry::PairGeometry;
+use gearcm::geometry::examples::seed_000_pair;
+use gearcm::signal::{OperatingProfile, SpeedProfile, TorqueProfile};
+use gearcm::stiffness::{MeshModel, MeshTable, Quadrature};
+
+/// Pinion speed (rpm) and gear load torque (N m) of the study: mesh frequency 22 x 1000/60 =
+/// 366.7 Hz, far below the mesh mode (about 4.3 kHz), so the response is quasi-static plus the
+/// ringing at each change of the number of pairs.
+const SPEED_RPM: f64 = 1000.0;
+const GEAR_TORQUE_NM: f64 = 3000.0;
+const FS_HZ: f64 = 20_000.0;
+
+/// DTE peak-to-peak and standard deviation (m) over 0.1..0.3 s of a run.
+fn dte_fluctuation(pinion_shift: f64, damping_ratio: f64) -> (f64, f64) {
+    let (pair, _) =
+        PairGeometry::new(seed_000_pair().with_shifts(Some(pinion_shift), None)).unwrap();
+    let mut params = SpurPairParams::seed_000(1e3, damping_ratio, 0.0);
+    params.pitch_point_roll_m = pair.pitch_point_m;
+    let load_n = GEAR_TORQUE_NM / pair.gear.base_radius_m;
+    let model = MeshModel::new(pair, Quadrature::default());
+    let table = MeshTable::new(&model, 256, load_n).unwrap();
+    let drive = OperatingProfile::new(
+        SpeedProfile::Constant {
+            speed_rpm: SPEED_RPM,
+        },
+        TorqueProfile::Constant {
+            torque_nm: GEAR_TORQUE_NM,
+        },
+    )
+    .unwrap();
+    let mut sim = Simulator::new(
+        SpurPairModel::new(params).unwrap(),
+        table,
+        drive,
+        SimulatorConfig::new(FS_HZ),
+    )
+    .unwrap();
+    let mut acc = DteAccumulator::new();
+    for i in 0..(0.3 * FS_HZ) as usize {
+        let s = sim.step();
+        if i as f64 >= 0.1 * FS_HZ {
+            acc.push(s.dte_m);
+        }
+    }
+    let st = acc.statistics().unwrap();
+    (st.dte_ppv_m, st.dte_std_m)
+}
+
+#[test]
+fn dte_std_grows_with_positive_pinion_shift_and_damping_lowers_the_fluctuation() {
+    // Physics that holds whatever seed 000's Table 2 says: a positive pinion shift lowers the
+    // contact ratio and widens the single-pair zone (stiffness::stiffness_std_rises...), so the
+    // DTE standard deviation grows with it at every damping ratio; more mesh damping raises
+    // neither the standard deviation nor the peak-to-peak. Tolerance on "not raise": 0.5 %, the
+    // integrator's convergence bound (dynamics tests).
+    //
+    // The peak-to-peak is not monotonic in the shift here (9.43, 10.76, 10.33, 9.50, 9.88,
+    // 10.21 um at zeta 0.07): its quasi-static part F (1/k_min - 1/k_max) even falls slightly
+    // (single-pair stiffness +2.6 %, double +3.4 % from x1 0 to 0.5), and the ringing at each
+    // change of the number of pairs adds a shift-dependent overshoot. So it is not asserted.
+    let shifts = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5];
+    let dampings = [0.07, 0.08, 0.09, 0.10];
+    let mut grid = vec![vec![(0.0, 0.0); dampings.len()]; shifts.len()];
+    for (i, &x) in shifts.iter().enumerate() {
+        for (j, &z) in dampings.iter().enumerate() {
+            grid[i][j] = dte_fluctuation(x, z);
+        }
+    }
+    for j in 0..dampings.len() {
+        for i in 1..shifts.len() {
+            let (a, b) = (grid[i - 1][j], grid[i][j]);
+            assert!(
+                b.1 > a.1,
+                "std at x1 {} zeta {}: {} !> {}",
+                shifts[i],
+                dampings[j],
+                b.1,
+                a.1
+            );
+        }
+    }
+    for (i, row) in grid.iter().enumerate() {
+        for j in 1..dampings.len() {
+            assert!(
+                row[j].0 <= row[j - 1].0 * 1.005,
+                "ppv x1 {} zeta {}",
+                shifts[i],
+                dampings[j]
+            );
+            assert!(
+                row[j].1 <= row[j - 1].1 * 1.005,
+                "std x1 {} zeta {}",
+                shifts[i],
+                dampings[j]
+            );
+        }
+    }
+}
