@@ -167,8 +167,8 @@ pub fn detect_fundamental(
         }
     }
     let mut band: Vec<f64> = a[k_min..=k_max].to_vec();
-    band.sort_unstable_by(f64::total_cmp);
-    let median = band[band.len() / 2];
+    let mid = band.len() / 2;
+    let median = *band.select_nth_unstable_by(mid, f64::total_cmp).1;
     let peak = hann_peak(a, df, best.0 as f64 * df, 0)?;
     let prominence = if median > 0.0 {
         peak.amplitude / median

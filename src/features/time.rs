@@ -57,7 +57,12 @@ pub struct TimeStats {
     pub clearance_factor: f64,
 }
 
+/// Lanes of the second pass and of [`even_moments`]: three or four accumulators of eight lanes
+/// fit the sixteen SSE2 registers.
 const LANES: usize = 8;
+/// Lanes of the first pass: its six accumulators of four lanes fit the registers, so that the
+/// compiler vectorises the loop (eight lanes spill, and it falls back to scalar code).
+const RAW_LANES: usize = 4;
 
 #[derive(Clone, Copy)]
 struct RawSums {
@@ -70,27 +75,33 @@ struct RawSums {
     max: f64,
 }
 
-/// First pass without masking: plain sums in `LANES` independent accumulators so that the
-/// compiler can keep them in vector registers.
+/// First pass without masking: plain sums in `RAW_LANES` independent accumulators so that the
+/// compiler can keep them in vector registers; two sweeps with few accumulators each vectorise
+/// better than one sweep with six.
 fn raw_sums_fast(x: &[f64]) -> RawSums {
-    let mut s = [0.0; LANES];
-    let mut q = [0.0; LANES];
-    let mut a = [0.0; LANES];
-    let mut r = [0.0; LANES];
-    let mut lo = [f64::INFINITY; LANES];
-    let mut hi = [f64::NEG_INFINITY; LANES];
-    let chunks = x.chunks_exact(LANES);
+    const W: usize = RAW_LANES;
+    let mut s = [0.0; W];
+    let mut q = [0.0; W];
+    let mut lo = [f64::INFINITY; W];
+    let mut hi = [f64::NEG_INFINITY; W];
+    let chunks = x.chunks_exact(W);
     let tail = chunks.remainder();
     for c in chunks {
-        for i in 0..LANES {
+        for i in 0..W {
             let v = c[i];
             s[i] += v;
             q[i] += v * v;
-            let m = v.abs();
-            a[i] += m;
-            r[i] += m.sqrt();
             lo[i] = if v < lo[i] { v } else { lo[i] };
             hi[i] = if v > hi[i] { v } else { hi[i] };
+        }
+    }
+    let mut a = [0.0; W];
+    let mut r = [0.0; W];
+    for c in x.chunks_exact(W) {
+        for i in 0..W {
+            let m = c[i].abs();
+            a[i] += m;
+            r[i] += m.sqrt();
         }
     }
     for (i, &v) in tail.iter().enumerate() {
@@ -295,7 +306,7 @@ pub fn even_moments(d: &[f64]) -> EvenMoments {
             m8a: f64::NAN,
         };
     }
-    let mean = d.iter().sum::<f64>() / n;
+    let mean = crate::spectrum::lane_sum_by(d, |v| v) / n;
     let mut p = [[0.0; 4]; LANES];
     let chunks = d.chunks_exact(LANES);
     let tail = chunks.remainder();

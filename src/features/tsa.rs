@@ -2,7 +2,7 @@
 
 use super::FeatureError;
 use super::time::{EvenMoments, even_moments, ratio};
-use crate::spectrum::FftPlans;
+use crate::spectrum::{FftPlans, lane_min_max, lane_sum_by};
 use realfft::num_complex::Complex;
 
 /// A time-synchronous average: one revolution of a shaft on `L` equal angles.
@@ -25,22 +25,72 @@ pub struct Tsa {
 #[inline]
 fn keys_cubic(x: &[f64], u: f64) -> f64 {
     let fl = u.floor();
-    let mu = u - fl;
     let i = fl as isize;
     let n = x.len() as isize;
-    let (a, b, c, d) = if i >= 1 && i + 2 < n {
-        let i = i as usize;
-        (x[i - 1], x[i], x[i + 1], x[i + 2])
+    let at = |k: isize| x[k.clamp(0, n - 1) as usize];
+    keys_weights(u - fl, at(i - 1), at(i), at(i + 1), at(i + 2))
+}
+
+/// The Keys (`a = -1/2`) combination of four neighbouring samples at fraction `mu`, in Horner
+/// form: `b + mu (c - a)/2 + mu^2 (a - 5b/2 + 2c - d/2) + mu^3 ((d - a)/2 + 3(b - c)/2)`.
+#[inline(always)]
+fn keys_weights(mu: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let c1 = 0.5 * (c - a);
+    let c2 = a - 2.5 * b + 2.0 * c - 0.5 * d;
+    let c3 = 0.5 * (d - a) + 1.5 * (b - c);
+    b + mu * (c1 + mu * (c2 + mu * c3))
+}
+
+/// Resamples one revolution: `rev[j]` at sample position `u0 + j du` (`u0 >= 0`).
+fn resample_revolution(x: &[f64], u0: f64, du: f64, rev: &mut [f64]) {
+    let n = x.len();
+    let u_end = u0 + rev.len() as f64 * du;
+    if u0 >= 1.0 && u_end + 3.0 < n as f64 {
+        // Interior: every tap exists. Positions are >= 1, so truncation is the floor. Four
+        // points at a time, in lanes the compiler can keep in vector registers; the position
+        // is `u0 + j du` from a float counter (no slow usize-to-float conversion).
+        const W: usize = 4;
+        let mut chunks = rev.chunks_exact_mut(W);
+        let mut jf = 0.0;
+        for chunk in &mut chunks {
+            let mut mu = [0.0; W];
+            let mut taps = [[0.0; 4]; W];
+            for q in 0..W {
+                let u = u0 + (jf + q as f64) * du;
+                let i = u as i64;
+                mu[q] = u - i as f64;
+                let i = i as usize;
+                taps[q].copy_from_slice(&x[i - 1..i + 3]);
+            }
+            for q in 0..W {
+                let [a, b, c, d] = taps[q];
+                chunk[q] = keys_weights(mu[q], a, b, c, d);
+            }
+            jf += W as f64;
+        }
+        for r in chunks.into_remainder() {
+            let u = u0 + jf * du;
+            jf += 1.0;
+            let i = u as i64;
+            let mu = u - i as f64;
+            let i = i as usize;
+            *r = keys_weights(mu, x[i - 1], x[i], x[i + 1], x[i + 2]);
+        }
     } else {
-        let at = |k: isize| x[k.clamp(0, n - 1) as usize];
-        (at(i - 1), at(i), at(i + 1), at(i + 2))
-    };
-    let mu2 = mu * mu;
-    let mu3 = mu2 * mu;
-    0.5 * (a * (-mu3 + 2.0 * mu2 - mu)
-        + b * (3.0 * mu3 - 5.0 * mu2 + 2.0)
-        + c * (-3.0 * mu3 + 4.0 * mu2 + mu)
-        + d * (mu3 - mu2))
+        let mut jf = 0.0;
+        for r in rev.iter_mut() {
+            let u = u0 + jf * du;
+            jf += 1.0;
+            let i = u as i64;
+            *r = if i >= 1 && ((i + 2) as usize) < n {
+                let mu = u - i as f64;
+                let i = i as usize;
+                keys_weights(mu, x[i - 1], x[i], x[i + 1], x[i + 2])
+            } else {
+                keys_cubic(x, u)
+            };
+        }
+    }
 }
 
 pub(crate) fn check_pulses(pulse_times_s: &[f64]) -> Result<(), FeatureError> {
@@ -85,13 +135,9 @@ pub(crate) fn tsa_into(
         }
         let u0 = t0 * sample_rate_hz;
         let du = (t1 - t0) * sample_rate_hz / l as f64;
-        let mut finite = true;
-        for (j, r) in rev.iter_mut().enumerate() {
-            let v = keys_cubic(x, u0 + j as f64 * du);
-            finite &= v.is_finite();
-            *r = v;
-        }
-        if finite {
+        resample_revolution(x, u0, du, rev);
+        // A NaN or infinity anywhere in the revolution makes its sum non-finite.
+        if lane_sum_by(rev, |v| v).is_finite() {
             for (o, r) in out.iter_mut().zip(rev.iter()) {
                 *o += r;
             }
@@ -286,6 +332,7 @@ pub(crate) struct TsaWork {
     difference: Vec<f64>,
     band: Vec<f64>,
     quadrature: Vec<f64>,
+    classes: Vec<OrderClass>,
 }
 
 /// The regular, residual and difference signals of a one-revolution TSA (see [`OrderSpec`]).
@@ -318,27 +365,42 @@ pub fn shaft_metrics(tsa: &[f64], spec: &OrderSpec) -> ShaftMetrics {
     shaft_metrics_with(tsa, spec, &mut plans, &mut work)
 }
 
-/// Nearest mesh harmonic `h >= 1` to order `k` and the offset `k - h z`.
-fn mesh_offset(k: usize, z: usize) -> (usize, isize) {
-    let h = ((k as f64 / z as f64).round() as usize).max(1);
-    (h, k as isize - (h * z) as isize)
+/// Class of each order bin: regular, first-order mesh sideband, or other (see [`OrderSpec`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum OrderClass {
+    Other,
+    Regular,
+    Sideband,
 }
 
-fn is_regular(k: usize, spec: &OrderSpec) -> bool {
-    (1..=spec.shaft_orders).contains(&k)
-        || spec
-            .mesh_order
-            .is_some_and(|z| k > 0 && k.is_multiple_of(z))
-}
-
-fn is_first_sideband(k: usize, spec: &OrderSpec) -> bool {
-    spec.mesh_order.is_some_and(|z| {
-        let (_, off) = mesh_offset(k, z);
-        k > 0 && off.abs() == 1
-    })
+/// Fills `classes` (one per bin `0..nb`) for `spec`, stepping through the mesh orders.
+fn classify_orders(nb: usize, spec: &OrderSpec, classes: &mut Vec<OrderClass>) {
+    classes.clear();
+    classes.resize(nb, OrderClass::Other);
+    if let Some(z) = spec.mesh_order {
+        for m in (z..nb).step_by(z) {
+            for k in [m - 1, m + 1] {
+                if k > 0 && k < nb {
+                    classes[k] = OrderClass::Sideband;
+                }
+            }
+        }
+        for m in (z..nb).step_by(z) {
+            classes[m] = OrderClass::Regular;
+        }
+    }
+    for class in classes.iter_mut().take(spec.shaft_orders + 1).skip(1) {
+        *class = OrderClass::Regular;
+    }
+    classes[0] = OrderClass::Other;
 }
 
 /// Fills `work.bins` with the TSA spectrum and `work.regular/residual/difference`.
+///
+/// Two inverse transforms: the regular signal `g` and the sideband signal `s` are synthesised
+/// from their bins; the residual is `tsa - mean - g` and the difference `residual - s`, which
+/// equal the bin-zeroed inverses exactly in exact arithmetic (the transform is linear) and to
+/// round-off in floating point.
 fn split_orders(tsa: &[f64], spec: &OrderSpec, plans: &mut FftPlans, work: &mut TsaWork) {
     let l = tsa.len();
     let nb = l / 2 + 1;
@@ -346,26 +408,30 @@ fn split_orders(tsa: &[f64], spec: &OrderSpec, plans: &mut FftPlans, work: &mut 
     work.input.extend_from_slice(tsa);
     work.bins.resize(nb, Complex::new(0.0, 0.0));
     plans.rfft(&mut work.input, &mut work.bins);
+    classify_orders(nb, spec, &mut work.classes);
     let scale = 1.0 / l as f64;
     let zero = Complex::new(0.0, 0.0);
-    for (which, out) in [
-        (0u8, &mut work.regular),
-        (1u8, &mut work.residual),
-        (2u8, &mut work.difference),
+    for (class, out) in [
+        (OrderClass::Regular, &mut work.regular),
+        (OrderClass::Sideband, &mut work.difference),
     ] {
         work.masked.clear();
-        work.masked
-            .extend(work.bins.iter().enumerate().map(|(k, &b)| {
-                let reg = is_regular(k, spec);
-                let keep = match which {
-                    0 => reg,
-                    1 => k > 0 && !reg,
-                    _ => k > 0 && !reg && !is_first_sideband(k, spec),
-                };
-                if keep { b * scale } else { zero }
-            }));
+        work.masked.extend(
+            work.bins
+                .iter()
+                .zip(&work.classes)
+                .map(|(&b, &c)| if c == class { b * scale } else { zero }),
+        );
         out.resize(l, 0.0);
         plans.irfft(&mut work.masked, out);
+    }
+    let mean = work.bins[0].re * scale;
+    work.residual.clear();
+    work.residual
+        .extend(tsa.iter().zip(&work.regular).map(|(&x, &g)| x - mean - g));
+    // `difference` holds the sideband signal until here.
+    for (d, &r) in work.difference.iter_mut().zip(&work.residual) {
+        *d = r - *d;
     }
 }
 
@@ -388,20 +454,16 @@ pub(crate) fn shaft_metrics_with(
         } else {
             2.0
         };
-        Some(c * work.bins[k].norm() / l as f64)
+        Some(c * work.bins[k].norm_sqr().sqrt() / l as f64)
     };
     let n = l as f64;
-    let mean = tsa.iter().sum::<f64>() / n;
-    let tsa_rms = (tsa.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
-    let tsa_std = (tsa.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
-    let (lo, hi) = tsa
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
+    let mean = lane_sum_by(tsa, |v| v) / n;
+    let tsa_rms = (lane_sum_by(tsa, |v| v * v) / n).sqrt();
+    let tsa_std = (lane_sum_by(tsa, |v| (v - mean) * (v - mean)) / n).sqrt();
+    let (lo, hi) = lane_min_max(tsa);
     let difference = even_moments(&work.difference);
     let residual = even_moments(&work.residual);
-    let regular_rms = (work.regular.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
+    let regular_rms = (lane_sum_by(&work.regular, |v| v * v) / n).sqrt();
     let energy_ratio = ratio(difference.variance.sqrt(), regular_rms);
 
     let mut fm0 = None;
@@ -455,7 +517,7 @@ pub(crate) fn shaft_metrics_with(
                 plans.irfft(&mut work.masked, out);
             }
             for (b, q) in work.band.iter_mut().zip(&work.quadrature) {
-                *b = b.hypot(*q);
+                *b = (*b * *b + q * q).sqrt();
             }
             envelope = Some(even_moments(&work.band));
         }

@@ -1,6 +1,8 @@
 //! Envelope (amplitude demodulation) spectrum of one frequency band.
 
-use super::{FftPlans, Peak, SpectrumError, check_sample_rate, hann_peak, hann_periodic};
+use super::{
+    FftPlans, Peak, SpectrumError, check_sample_rate, hann_peak, hann_periodic, lane_sum_by,
+};
 use realfft::num_complex::Complex;
 
 /// Envelope analyser for windows of a fixed length, holding the FFT plans and scratch.
@@ -164,8 +166,9 @@ impl EnvelopeAnalyzer {
         self.plans.cfft_inverse(&mut self.base);
 
         out.envelope.clear();
-        out.envelope.extend(self.base.iter().map(|z| z.norm()));
-        let mean = out.envelope.iter().sum::<f64>() / l as f64;
+        out.envelope
+            .extend(self.base.iter().map(|z| z.norm_sqr().sqrt()));
+        let mean = lane_sum_by(&out.envelope, |v| v) / l as f64;
         out.mean = mean;
         if self.window.len() != l {
             self.window = hann_periodic(l);
@@ -185,7 +188,7 @@ impl EnvelopeAnalyzer {
         out.amplitude
             .extend(self.env_bins.iter().enumerate().map(|(k, b)| {
                 let c = if k == 0 || k == l / 2 { 1.0 } else { 2.0 };
-                c * b.norm() / s1
+                c * b.norm_sqr().sqrt() / s1
             }));
         out.frequency_step_hz = df;
         out.band_low_hz = k_lo as f64 * df;

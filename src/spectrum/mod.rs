@@ -76,6 +76,45 @@ pub enum SpectrumError {
     },
 }
 
+/// `sum f(v_i)` accumulated in eight independent lanes, so that the compiler can keep them in
+/// vector registers (a single running sum is bound by the latency of one addition per element).
+#[inline]
+pub(crate) fn lane_sum_by(v: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    const W: usize = 8;
+    let mut acc = [0.0; W];
+    let chunks = v.chunks_exact(W);
+    let tail: f64 = chunks.remainder().iter().map(|&x| f(x)).sum();
+    for c in chunks {
+        for i in 0..W {
+            acc[i] += f(c[i]);
+        }
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+/// Smallest and largest value, in eight lanes (NaN-free input assumed).
+#[inline]
+pub(crate) fn lane_min_max(v: &[f64]) -> (f64, f64) {
+    const W: usize = 8;
+    let mut lo = [f64::INFINITY; W];
+    let mut hi = [f64::NEG_INFINITY; W];
+    let chunks = v.chunks_exact(W);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for i in 0..W {
+            lo[i] = if c[i] < lo[i] { c[i] } else { lo[i] };
+            hi[i] = if c[i] > hi[i] { c[i] } else { hi[i] };
+        }
+    }
+    let mut a = lo.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut b = hi.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    for &x in tail {
+        a = a.min(x);
+        b = b.max(x);
+    }
+    (a, b)
+}
+
 /// Checks that a sample rate is finite and positive.
 pub(crate) fn check_sample_rate(sample_rate_hz: f64) -> Result<(), SpectrumError> {
     if sample_rate_hz.is_finite() && sample_rate_hz > 0.0 {

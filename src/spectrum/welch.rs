@@ -1,6 +1,6 @@
 //! Welch's averaged, modified periodogram.
 
-use super::{Peak, SpectrumError, check_sample_rate, hann_peak, hann_periodic};
+use super::{Peak, SpectrumError, check_sample_rate, hann_peak, hann_periodic, lane_sum_by};
 use realfft::num_complex::Complex;
 use realfft::{RealFftPlanner, RealToComplex};
 use std::sync::Arc;
@@ -175,13 +175,9 @@ impl Welch {
         let power = &mut out.psd;
         for s in 0..segments {
             let seg = &x[s * self.step_len..s * self.step_len + m];
-            let mut sum = 0.0;
-            let mut finite = true;
-            for &v in seg {
-                finite &= v.is_finite();
-                sum += v;
-            }
-            if !finite {
+            // Any NaN or infinity makes the sum non-finite (as would values near f64::MAX).
+            let sum = lane_sum_by(seg, |v| v);
+            if !sum.is_finite() {
                 out.segments_skipped += 1;
                 continue;
             }

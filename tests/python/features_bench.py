@@ -123,9 +123,10 @@ def shaft_metrics(tsa, z):
     regular = ((k >= 1) & (k <= SHAFT_ORDERS)) | ((k > 0) & (k % z == 0))
     h = np.maximum(np.rint(k / z), 1)
     side = (k > 0) & (np.abs(k - h * z) == 1)
+    side &= ~regular
     g = np.fft.irfft(np.where(regular, X, 0), L)
-    r = np.fft.irfft(np.where((k > 0) & ~regular, X, 0), L)
-    d = np.fft.irfft(np.where((k > 0) & ~regular & ~side, X, 0), L)
+    r = tsa - X[0].real / L - g  # = irfft of the non-regular bins without DC
+    d = r - np.fft.irfft(np.where(side, X, 0), L)
     amp = 2 * np.abs(X) / L
     std = tsa.std()
     mesh = np.arange(z, X.size, z)
