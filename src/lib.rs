@@ -10,9 +10,11 @@
 //! numeric modules is SI (m, kg, s, N, N/m, rad, Hz); configuration files use engineering units
 //! with a unit suffix on each key (`module_mm`, `speed_rpm`).
 
+pub mod baseline;
 pub mod cli;
 pub mod dynamics;
 pub mod features;
+pub mod flags;
 pub mod geometry;
 pub mod signal;
 pub mod spectrum;

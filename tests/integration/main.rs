@@ -1,5 +1,6 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
 
+mod baseline_flags;
 mod cli;
 mod dynamics;
 mod dynamics_study;
