@@ -100,3 +100,102 @@ fn dte_std_grows_with_positive_pinion_shift_and_damping_lowers_the_fluctuation()
         }
     }
 }
+
+/// Housing acceleration (noise-free) of the seed pair at 1500 rpm, 20 kHz, after 0.2 s of
+/// start-up, over exactly 20 pinion revolutions (16,000 samples: f_p = 25 Hz falls on bin 20,
+/// the mesh frequency 550 Hz on bin 440).
+fn housing_signal(spec: gearcm::geometry::PairSpec) -> Vec<f64> {
+    use gearcm::signal::{
+        Block, ForceMix, SensorNoise, SignalGenerator, StructuralMode, Tachometer, TransferPath,
+    };
+    let fs = 20_000.0;
+    let (pair, _) = PairGeometry::new(spec).unwrap();
+    let mut params = SpurPairParams::seed_000(1e3, 0.07, 0.0);
+    params.pitch_point_roll_m = pair.pitch_point_m;
+    let load_n = GEAR_TORQUE_NM / pair.gear.base_radius_m;
+    let table = MeshTable::new(&MeshModel::new(pair, Quadrature::default()), 128, load_n).unwrap();
+    let drive = OperatingProfile::new(
+        SpeedProfile::Constant { speed_rpm: 1500.0 },
+        TorqueProfile::Constant {
+            torque_nm: GEAR_TORQUE_NM,
+        },
+    )
+    .unwrap();
+    let sim = Simulator::new(
+        SpurPairModel::new(params).unwrap(),
+        table,
+        drive,
+        SimulatorConfig::new(fs),
+    )
+    .unwrap();
+    let mode = StructuralMode {
+        frequency_hz: 3000.0,
+        damping_ratio: 0.05,
+        modal_mass_kg: 20.0,
+    };
+    let mut g = SignalGenerator::new(
+        sim,
+        ForceMix::pinion_bearing(0.3),
+        TransferPath::new(&[mode], fs).unwrap(),
+        SensorNoise::new(1e-12, 1).unwrap(),
+        Tachometer::new(0.0),
+        0.2,
+    )
+    .unwrap();
+    let mut block = Block::default();
+    g.next_block(&mut block, 4000);
+    g.next_block(&mut block, 16_000);
+    block.accel_m_per_s2.clone()
+}
+
+/// Amplitude spectrum by a plain FFT (rectangular window: every line sits on a bin).
+fn amplitudes(x: &[f64]) -> Vec<f64> {
+    let mut planner = realfft::RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(x.len());
+    let mut input = x.to_vec();
+    let mut out = fft.make_output_vec();
+    fft.process(&mut input, &mut out).unwrap();
+    out.iter()
+        .map(|c| 2.0 * c.norm() / x.len() as f64)
+        .collect()
+}
+
+#[test]
+fn housing_spectrum_has_mesh_lines_and_a_pinion_crack_adds_shaft_sidebands() {
+    // A healthy mesh repeats every mesh period: its discrete lines are mesh harmonics h x 550 Hz
+    // (bins 440 h). A crack on one pinion tooth repeats once per pinion revolution: it adds
+    // lines at 550 h +- k 25 Hz (bins 440 h +- 20 k), the sidebands of the cracked gear's
+    // shaft frequency. Tolerance: the healthy sidebands are numerical leakage, far below the
+    // cracked ones (factor 10 asked; observed much larger).
+    let healthy = amplitudes(&housing_signal(seed_000_pair()));
+    let mut cracked_spec = seed_000_pair();
+    cracked_spec.faults.push(gearcm::geometry::Fault {
+        kind: gearcm::geometry::FaultKind::RootCrack {
+            depth_m: 3e-3,
+            angle_rad: 45f64.to_radians(),
+        },
+        member: gearcm::geometry::Member::Pinion,
+        tooth: 0,
+    });
+    let cracked = amplitudes(&housing_signal(cracked_spec));
+    // The largest line above 100 Hz of the healthy signal is a mesh harmonic.
+    let top = (100..healthy.len())
+        .max_by(|&a, &b| healthy[a].total_cmp(&healthy[b]))
+        .unwrap();
+    assert_eq!(top % 440, 0, "largest line at bin {top}");
+    let sidebands = |a: &[f64], h: usize| -> f64 {
+        (1..=3)
+            .map(|k| a[440 * h - 20 * k] + a[440 * h + 20 * k])
+            .sum()
+    };
+    for h in 1..=3 {
+        let (s_h, s_c) = (
+            sidebands(&healthy, h) / healthy[440 * h],
+            sidebands(&cracked, h) / cracked[440 * h],
+        );
+        assert!(
+            s_c > 10.0 * s_h,
+            "harmonic {h}: sideband ratio healthy {s_h:.2e}, cracked {s_c:.2e}"
+        );
+    }
+}
