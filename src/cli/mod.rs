@@ -4,6 +4,7 @@
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
 //! JSON object on stdout; logs and progress go to stderr.
 
+mod simulate;
 mod stiffness;
 mod study;
 
@@ -21,7 +22,8 @@ stiffness by the potential-energy method.",
     after_help = "Examples:\n  gearcm stiffness --gear datasets/gears/spur-22-133.toml\n  \
 gearcm stiffness --gear datasets/gears/spur-22-133.toml --pinion-shift 0.3 --out k.csv\n  \
 gearcm stiffness --gear datasets/gears/spur-22-133-cracked.toml --revolution --json\n  \
-gearcm study shift --gear datasets/gears/spur-22-133.toml"
+gearcm study shift --gear datasets/gears/spur-22-133.toml\n  \
+gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -40,6 +42,8 @@ enum Command {
     Stiffness(stiffness::Args),
     /// Parameter studies that reproduce the source papers' tables.
     Study(study::Args),
+    /// One dynamic run of a scenario, streamed to an MCAP log.
+    Simulate(simulate::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -57,6 +61,7 @@ pub fn main() -> i32 {
     let result = match &cli.command {
         Command::Stiffness(args) => stiffness::run(args, cli.json),
         Command::Study(args) => study::run(args, cli.json),
+        Command::Simulate(args) => simulate::run(args, cli.json),
     };
     match result {
         Ok(code) => code,

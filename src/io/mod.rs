@@ -4,4 +4,5 @@
 pub mod atomic;
 pub mod config;
 pub mod mcap;
+pub mod scenario;
 pub mod table;

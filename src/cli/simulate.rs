@@ -1,0 +1,422 @@
+//! `gearcm simulate`: one dynamic run of a scenario, streamed to an MCAP log.
+//!
+//! The run: gear file -> [`PairGeometry`] -> [`MeshModel`] -> [`MeshTable`] (stiffness, static
+//! TE and contacts over the repetition period at the scenario's load) -> [`SpurPairModel`] and
+//! [`Simulator`] driven by an [`OperatingProfile`] -> [`SignalGenerator`] -> [`LogWriter`], one
+//! block of [`BLOCK_LEN`] samples at a time, so memory does not grow with the duration.
+//! Everything is built and checked before the log is created.
+
+use std::collections::BTreeMap;
+use std::f64::consts::TAU;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use serde_json::json;
+
+use crate::dynamics::{DteStatistics, Simulator, SimulatorConfig, SpurPairModel, SpurPairParams};
+use crate::geometry::{PairGeometry, PairSpec};
+use crate::io::mcap::{
+    self as log, DEFAULT_BLOCK_LEN, LogMetadata, LogWriter, LogWriterOptions, MIN_BLOCK_LEN,
+};
+use crate::io::scenario::{ScenarioFile, load_scenario};
+use crate::signal::{
+    Block, ForceMix, OperatingProfile, SensorNoise, SignalGenerator, SpeedProfile, StructuralMode,
+    Tachometer, TorqueProfile, TransferPath,
+};
+use crate::stiffness::{MeshModel, MeshTable, Quadrature};
+
+use super::{CliResult, print_json};
+
+/// Samples generated and handed to the writer at a time.
+pub const BLOCK_LEN: usize = DEFAULT_BLOCK_LEN;
+
+/// Positions per mesh period of the stiffness table.
+pub const TABLE_POSITIONS_PER_PERIOD: usize = 200;
+
+/// Highest mesh harmonic the sample rate must resolve: `f_s > 2 * 3 * f_mesh`.
+pub const RESOLVED_MESH_HARMONIC: f64 = 3.0;
+
+/// Fraction of a pinion revolution during which the tachometer pulse train is high.
+pub const TACHO_DUTY: f64 = 0.05;
+
+/// High level of the tachometer pulse train (V).
+pub const TACHO_HIGH_V: f64 = 5.0;
+
+/// Arguments of `gearcm simulate`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap\n  \
+gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --pinion-shift 0.3 --seed 7 --out s03.mcap --json\n  \
+gearcm simulate --scenario datasets/scenarios/seed000-crack-2mm.toml --duration-s 1 --out crack.mcap"
+)]
+pub struct Args {
+    /// Scenario file (TOML).
+    #[arg(long)]
+    pub scenario: PathBuf,
+    /// Override the pinion shift coefficient of the gear file.
+    #[arg(long, allow_hyphen_values = true)]
+    pub pinion_shift: Option<f64>,
+    /// Override the gear shift coefficient of the gear file.
+    #[arg(long, allow_hyphen_values = true)]
+    pub gear_shift: Option<f64>,
+    /// Override the mesh damping ratio.
+    #[arg(long)]
+    pub damping_ratio: Option<f64>,
+    /// Override the seed of the sensor noise.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override the duration (s).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Output MCAP log.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Everything one run needs, after overrides: the scenario content, the gear text and spec.
+#[derive(Debug, Clone)]
+pub(crate) struct RunInput {
+    /// Where the scenario came from (for messages).
+    pub scenario_path: PathBuf,
+    /// The scenario file's text (metadata `scenario`).
+    pub scenario_text: String,
+    /// The scenario after overrides.
+    pub file: ScenarioFile,
+    /// The gear file's text (metadata `gear`).
+    pub gear_text: String,
+    /// The gear pair after overrides.
+    pub spec: PairSpec,
+    /// What was overridden (metadata `config`, with the resolved scenario).
+    pub overrides: serde_json::Value,
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone)]
+pub(crate) struct RunOutcome {
+    /// Samples per channel.
+    pub samples: u64,
+    /// Sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// Mesh frequency at the start speed (Hz).
+    pub mesh_frequency_hz: f64,
+    /// Mesh frequency at the end of the run (Hz).
+    pub mesh_frequency_end_hz: f64,
+    /// DTE statistics after the transient.
+    pub stats: DteStatistics,
+    /// Newmark sub-steps per sample.
+    pub substeps: u32,
+    /// Mean mesh stiffness of the table (N/m).
+    pub mean_stiffness_n_per_m: f64,
+}
+
+type Generator = SignalGenerator<MeshTable, OperatingProfile>;
+
+/// A checked run, ready to stream.
+struct Prepared {
+    generator: Generator,
+    samples: u64,
+    sample_rate_hz: f64,
+    mesh_frequency_hz: f64,
+    mesh_frequency_end_hz: f64,
+    substeps: u32,
+    mean_stiffness_n_per_m: f64,
+}
+
+/// Builds and checks everything of a run; nothing is written.
+fn prepare(input: &RunInput) -> CliResult<Prepared> {
+    let at = input.scenario_path.display().to_string();
+    let f = &input.file;
+    let sig = &f.signal;
+    let op = &f.operating;
+    let dy = &f.dynamics;
+    let fs = sig.sample_rate_hz;
+    if !(fs.is_finite() && fs > 0.0) {
+        anyhow::bail!("{at}: signal.sample_rate_hz = {fs}: it must be a positive number of Hz");
+    }
+    let d = sig.duration_s;
+    if !(d.is_finite() && d > 0.0) {
+        anyhow::bail!("{at}: signal.duration_s = {d}: it must be a positive number of seconds");
+    }
+    let samples = (d * fs).round() as u64;
+    if samples < MIN_BLOCK_LEN as u64 {
+        anyhow::bail!(
+            "{at}: signal.duration_s = {d} at {fs} Hz gives {samples} samples: a log needs at least one block of {MIN_BLOCK_LEN} samples, so the duration must be at least {:.6} s",
+            MIN_BLOCK_LEN as f64 / fs
+        );
+    }
+    if !(dy.transient_s.is_finite() && dy.transient_s >= 0.0 && dy.transient_s < d) {
+        anyhow::bail!(
+            "{at}: dynamics.transient_s = {}: it must be at least 0 and below the duration {d} s",
+            dy.transient_s
+        );
+    }
+    let z1 = f64::from(input.spec.pinion.teeth);
+    let top_rpm = op.speed_rpm.max(op.speed_end_rpm.unwrap_or(op.speed_rpm));
+    let mesh_frequency_hz = op.speed_rpm / 60.0 * z1;
+    let mesh_frequency_end_hz = op.speed_end_rpm.unwrap_or(op.speed_rpm) / 60.0 * z1;
+    let top_mesh_hz = top_rpm / 60.0 * z1;
+    let needed_hz = 2.0 * RESOLVED_MESH_HARMONIC * top_mesh_hz;
+    if fs <= needed_hz {
+        anyhow::bail!(
+            "{at}: signal.sample_rate_hz = {fs}: it must exceed 2 x 3 x the mesh frequency ({top_mesh_hz} Hz at {top_rpm} rpm) = {needed_hz} Hz so that the third mesh harmonic lies below Nyquist; use at least {} Hz or a lower speed",
+            (needed_hz / 1000.0).floor() * 1000.0 + 1000.0
+        );
+    }
+
+    if !(op.torque_nm > 0.0) {
+        anyhow::bail!(
+            "{at}: operating.torque_nm = {}: the pinion torque must be positive (the model has no back-flank contact)",
+            op.torque_nm
+        );
+    }
+    let (pair, warnings) = PairGeometry::new(input.spec.clone())
+        .with_context(|| format!("{at}: gear_file = \"{}\"", f.gear_file))?;
+    for w in &warnings {
+        tracing::warn!(code = w.code, "{at}: {}", w.message);
+    }
+    let r_bp = pair.pinion.base_radius_m;
+    let r_bg = pair.gear.base_radius_m;
+    let params = SpurPairParams {
+        pinion_mass_kg: pair.pinion.mass_kg,
+        gear_mass_kg: pair.gear.mass_kg,
+        pinion_inertia_kg_m2: pair.pinion.inertia_kg_m2,
+        gear_inertia_kg_m2: pair.gear.inertia_kg_m2,
+        pinion_base_radius_m: r_bp,
+        gear_base_radius_m: r_bg,
+        pinion_bearing_stiffness_n_per_m: dy.bearing_stiffness_n_per_m,
+        gear_bearing_stiffness_n_per_m: dy.bearing_stiffness_n_per_m,
+        pinion_bearing_damping_n_s_per_m: dy.bearing_damping_n_s_per_m,
+        gear_bearing_damping_n_s_per_m: dy.bearing_damping_n_s_per_m,
+        mesh_damping_ratio: dy.damping_ratio,
+        friction_coeff: dy.friction_coeff,
+        pitch_point_roll_m: r_bp * pair.operating_pressure_angle_rad.tan(),
+    };
+    let model = SpurPairModel::new(params).with_context(|| format!("{at}: [dynamics]"))?;
+
+    // The gear carries the pinion torque times r_bg / r_bp (= z2 / z1).
+    let ratio = r_bg / r_bp;
+    let speed = match op.speed_end_rpm {
+        None => SpeedProfile::Constant {
+            speed_rpm: op.speed_rpm,
+        },
+        Some(end) => SpeedProfile::Ramp {
+            start_rpm: op.speed_rpm,
+            end_rpm: end,
+            duration_s: d,
+        },
+    };
+    let torque = if op.fluctuation_nm == 0.0 {
+        TorqueProfile::Constant {
+            torque_nm: op.torque_nm * ratio,
+        }
+    } else {
+        TorqueProfile::Fluctuating {
+            mean_nm: op.torque_nm * ratio,
+            amplitude_nm: op.fluctuation_nm * ratio,
+            frequency_hz: op.fluctuation_hz,
+        }
+    };
+    let profile =
+        OperatingProfile::new(speed, torque).with_context(|| format!("{at}: [operating]"))?;
+
+    let mesh = MeshModel::new(pair, Quadrature::default());
+    let load_n = mesh.load_from_torque(op.torque_nm);
+    let table = MeshTable::new(&mesh, TABLE_POSITIONS_PER_PERIOD, load_n)
+        .with_context(|| format!("{at}: mesh stiffness table"))?;
+    let mean_stiffness_n_per_m = crate::dynamics::MeshExcitation::mean_stiffness_n_per_m(&table);
+
+    let simulator = Simulator::new(model, table, profile, SimulatorConfig::new(fs))
+        .with_context(|| format!("{at}: [dynamics]"))?;
+    let substeps = simulator.substeps();
+    let modes: Vec<StructuralMode> = sig
+        .resonance
+        .iter()
+        .map(|r| StructuralMode {
+            frequency_hz: r.frequency_hz,
+            damping_ratio: r.damping_ratio,
+            modal_mass_kg: r.modal_mass_kg,
+        })
+        .collect();
+    let path = TransferPath::new(&modes, fs).with_context(|| format!("{at}: signal.resonance"))?;
+    let noise = SensorNoise::new(sig.noise_m_per_s2, sig.seed)
+        .with_context(|| format!("{at}: signal.noise_m_per_s2"))?;
+    let mix = ForceMix::pinion_bearing(sig.sensor_angle_deg.to_radians());
+    let generator = SignalGenerator::new(
+        simulator,
+        mix,
+        path,
+        noise,
+        Tachometer::new(0.0),
+        dy.transient_s,
+    )
+    .with_context(|| format!("{at}: [signal]"))?;
+    Ok(Prepared {
+        generator,
+        samples,
+        sample_rate_hz: fs,
+        mesh_frequency_hz,
+        mesh_frequency_end_hz,
+        substeps,
+        mean_stiffness_n_per_m,
+    })
+}
+
+/// The tachometer pulse train of a block: high while the pinion's marker (angle 0 mod 2 pi)
+/// is within the first [`TACHO_DUTY`] of a revolution.
+fn tacho_train(block: &Block, out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(block.pinion_angle_rad.iter().map(|a| {
+        if (a / TAU).rem_euclid(1.0) < TACHO_DUTY {
+            TACHO_HIGH_V
+        } else {
+            0.0
+        }
+    }));
+}
+
+/// Checks and runs `input`, writing the log to `out` (atomically). Nothing is written when a
+/// check fails.
+pub(crate) fn execute(input: &RunInput, label: &str, out: &Path) -> CliResult<RunOutcome> {
+    let mut prepared = prepare(input)?;
+    let fs = prepared.sample_rate_hz;
+    let config = json!({ "scenario": input.file, "overrides": input.overrides });
+    let metadata = LogMetadata::new(label, input.file.signal.seed, input.gear_text.clone())
+        .with("scenario", input.scenario_text.clone())
+        .with("config", config.to_string());
+    let mut writer = LogWriter::create(out, &metadata, LogWriterOptions::default())
+        .with_context(|| format!("writing {}", out.display()))?;
+    let topic = log::vibration_topic(&input.file.signal.sensor);
+    let ctx = || format!("writing {}", out.display());
+    let accel = writer.add_channel(&topic, "m/s^2", fs).with_context(ctx)?;
+    let tacho = writer
+        .add_channel(log::TOPIC_TACHO, "V", fs)
+        .with_context(ctx)?;
+    let dte = writer
+        .add_channel(log::TOPIC_DTE, "m", fs)
+        .with_context(ctx)?;
+    let force = writer
+        .add_channel(log::TOPIC_MESH_FORCE, "N", fs)
+        .with_context(ctx)?;
+    let mut block = Block::default();
+    let mut train = Vec::with_capacity(BLOCK_LEN);
+    let mut done = 0u64;
+    while done < prepared.samples {
+        let len = (prepared.samples - done).min(BLOCK_LEN as u64) as usize;
+        prepared.generator.next_block(&mut block, len);
+        tacho_train(&block, &mut train);
+        writer
+            .write_samples(accel, &block.accel_m_per_s2)
+            .with_context(ctx)?;
+        writer.write_samples(tacho, &train).with_context(ctx)?;
+        writer.write_samples(dte, &block.dte_m).with_context(ctx)?;
+        writer
+            .write_samples(force, &block.mesh_force_n)
+            .with_context(ctx)?;
+        done += len as u64;
+    }
+    let stats = prepared.generator.dte_statistics().with_context(|| {
+        format!(
+            "{}: no DTE sample after the start-up transient",
+            input.scenario_path.display()
+        )
+    })?;
+    let record = BTreeMap::from([
+        ("dte_mean_m".to_string(), stats.dte_mean_m.to_string()),
+        ("dte_std_m".to_string(), stats.dte_std_m.to_string()),
+        ("dte_rms_m".to_string(), stats.dte_rms_m.to_string()),
+        ("dte_sra_m".to_string(), stats.dte_sra_m.to_string()),
+        ("dte_ppv_m".to_string(), stats.dte_ppv_m.to_string()),
+        ("dte_kurtosis".to_string(), stats.dte_kurtosis.to_string()),
+        ("samples".to_string(), stats.samples.to_string()),
+    ]);
+    writer
+        .add_metadata("dte_statistics", record)
+        .with_context(ctx)?;
+    writer.finish().with_context(ctx)?;
+    Ok(RunOutcome {
+        samples: prepared.samples,
+        sample_rate_hz: fs,
+        mesh_frequency_hz: prepared.mesh_frequency_hz,
+        mesh_frequency_end_hz: prepared.mesh_frequency_end_hz,
+        stats,
+        substeps: prepared.substeps,
+        mean_stiffness_n_per_m: prepared.mean_stiffness_n_per_m,
+    })
+}
+
+/// The JSON keys of a run (those of the public interface first).
+pub(crate) fn outcome_json(o: &RunOutcome) -> serde_json::Value {
+    json!({
+        "samples": o.samples,
+        "sample_rate_hz": o.sample_rate_hz,
+        "mesh_frequency_hz": o.mesh_frequency_hz,
+        "mesh_frequency_end_hz": o.mesh_frequency_end_hz,
+        "dte_mean_m": o.stats.dte_mean_m,
+        "dte_std_m": o.stats.dte_std_m,
+        "dte_rms_m": o.stats.dte_rms_m,
+        "dte_sra_m": o.stats.dte_sra_m,
+        "dte_ppv_m": o.stats.dte_ppv_m,
+        "dte_kurtosis": o.stats.dte_kurtosis,
+        "dte_samples": o.stats.samples,
+        "substeps": o.substeps,
+        "mean_mesh_stiffness_n_per_m": o.mean_stiffness_n_per_m,
+    })
+}
+
+pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    let loaded = load_scenario(&args.scenario)?;
+    let mut file = loaded.file.clone();
+    if let Some(z) = args.damping_ratio {
+        file.dynamics.damping_ratio = z;
+    }
+    if let Some(s) = args.seed {
+        file.signal.seed = s;
+    }
+    if let Some(d) = args.duration_s {
+        file.signal.duration_s = d;
+    }
+    let spec = loaded
+        .gear
+        .spec
+        .with_shifts(args.pinion_shift, args.gear_shift);
+    let input = RunInput {
+        scenario_path: args.scenario.clone(),
+        scenario_text: loaded.text.clone(),
+        file,
+        gear_text: loaded.gear.text.clone(),
+        spec,
+        overrides: json!({
+            "pinion_shift": args.pinion_shift,
+            "gear_shift": args.gear_shift,
+            "damping_ratio": args.damping_ratio,
+            "seed": args.seed,
+            "duration_s": args.duration_s,
+        }),
+    };
+    let _span = tracing::info_span!("simulate", scenario = %args.scenario.display()).entered();
+    let label = input.file.label.clone();
+    let outcome = execute(&input, &label, &args.out)?;
+    let mut out = outcome_json(&outcome);
+    out["out"] = json!(args.out.display().to_string());
+    out["label"] = json!(label);
+    out["seed"] = json!(input.file.signal.seed);
+    if json_out {
+        print_json(&out);
+    } else {
+        let s = &outcome.stats;
+        println!(
+            "{} ({}): {} samples at {} Hz, mesh frequency {:.2} Hz, written to {}",
+            label,
+            args.scenario.display(),
+            outcome.samples,
+            outcome.sample_rate_hz,
+            outcome.mesh_frequency_hz,
+            args.out.display()
+        );
+        println!(
+            "  DTE after the transient: mean {:.4e} m, std {:.4e} m, rms {:.4e} m, sra {:.4e} m, ppv {:.4e} m, kurtosis {:.4}",
+            s.dte_mean_m, s.dte_std_m, s.dte_rms_m, s.dte_sra_m, s.dte_ppv_m, s.dte_kurtosis
+        );
+    }
+    Ok(0)
+}
