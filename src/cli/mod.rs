@@ -4,6 +4,7 @@
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
 //! JSON object on stdout; logs and progress go to stderr.
 
+mod generate;
 mod simulate;
 mod stiffness;
 mod study;
@@ -23,7 +24,8 @@ stiffness by the potential-energy method.",
 gearcm stiffness --gear datasets/gears/spur-22-133.toml --pinion-shift 0.3 --out k.csv\n  \
 gearcm stiffness --gear datasets/gears/spur-22-133-cracked.toml --revolution --json\n  \
 gearcm study shift --gear datasets/gears/spur-22-133.toml\n  \
-gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap"
+gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap\n  \
+gearcm generate --sweep datasets/sweeps/small.toml --out data/small"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -44,6 +46,8 @@ enum Command {
     Study(study::Args),
     /// One dynamic run of a scenario, streamed to an MCAP log.
     Simulate(simulate::Args),
+    /// A labelled data set: many simulated logs plus labels.parquet.
+    Generate(generate::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -62,6 +66,7 @@ pub fn main() -> i32 {
         Command::Stiffness(args) => stiffness::run(args, cli.json),
         Command::Study(args) => study::run(args, cli.json),
         Command::Simulate(args) => simulate::run(args, cli.json),
+        Command::Generate(args) => generate::run(args, cli.json),
     };
     match result {
         Ok(code) => code,
