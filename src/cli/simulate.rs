@@ -60,13 +60,13 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     pub gear_shift: Option<f64>,
     /// Override the mesh damping ratio.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub damping_ratio: Option<f64>,
     /// Override the seed of the sensor noise.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Override the duration (s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub duration_s: Option<f64>,
     /// Output MCAP log.
     #[arg(long)]

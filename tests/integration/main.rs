@@ -5,5 +5,6 @@ mod dynamics;
 mod geometry;
 mod mcap_io;
 mod signal;
+mod simulate;
 mod stiffness;
 mod tolerance;
