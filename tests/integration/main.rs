@@ -8,5 +8,6 @@ mod features;
 mod geometry;
 mod mcap_io;
 mod signal;
+mod simulate;
 mod stiffness;
 mod tolerance;
