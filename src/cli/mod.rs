@@ -4,6 +4,7 @@
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
 //! JSON object on stdout; logs and progress go to stderr.
 
+mod features;
 mod stiffness;
 mod study;
 
@@ -21,7 +22,8 @@ stiffness by the potential-energy method.",
     after_help = "Examples:\n  gearcm stiffness --gear datasets/gears/spur-22-133.toml\n  \
 gearcm stiffness --gear datasets/gears/spur-22-133.toml --pinion-shift 0.3 --out k.csv\n  \
 gearcm stiffness --gear datasets/gears/spur-22-133-cracked.toml --revolution --json\n  \
-gearcm study shift --gear datasets/gears/spur-22-133.toml"
+gearcm study shift --gear datasets/gears/spur-22-133.toml\n  \
+gearcm features run.mcap --out features.parquet"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -38,6 +40,8 @@ pub struct Cli {
 enum Command {
     /// Mesh stiffness over one mesh period or one revolution.
     Stiffness(stiffness::Args),
+    /// Feature table of MCAP or CSV logs, one row per (file, channel, window).
+    Features(features::Args),
     /// Parameter studies that reproduce the source papers' tables.
     Study(study::Args),
 }
@@ -57,6 +61,7 @@ pub fn main() -> i32 {
     let result = match &cli.command {
         Command::Stiffness(args) => stiffness::run(args, cli.json),
         Command::Study(args) => study::run(args, cli.json),
+        Command::Features(args) => features::run(args, cli.json),
     };
     match result {
         Ok(code) => code,

@@ -3,5 +3,6 @@
 
 pub mod atomic;
 pub mod config;
+pub mod csv_log;
 pub mod mcap;
 pub mod table;
