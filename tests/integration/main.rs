@@ -3,6 +3,7 @@
 mod cli;
 mod dynamics;
 mod features;
+mod features_cli;
 mod geometry;
 mod mcap_io;
 mod signal;
