@@ -349,9 +349,9 @@ const TONE_A: f64 = 1.0;
 const NOISE_SIGMA: f64 = 0.3;
 
 /// A 2.5 s log: `/vibration/housing` = A sin(2 pi f_m t) + N(0, sigma^2) at the mesh frequency
-/// f_m = 22 * 25 = 550 Hz, and `/tacho`, 5 V for 20 samples from each revolution start (sample
-/// 400 k), 0 V otherwise. The gear file's text goes into the metadata.
-fn write_log(path: &Path) {
+/// f_m = 22 f_p, and `/tacho`, 5 V while the pinion's phase `frac(f_p t)` is below 0.05 (the
+/// marker passing the probe), 0 V otherwise. The gear file's text goes into the metadata.
+fn write_log(path: &Path, shaft_hz: f64) {
     let gear = std::fs::read_to_string(root().join("datasets/gears/spur-22-133.toml")).unwrap();
     let meta = LogMetadata::new("healthy", 7, gear);
     let mut w = LogWriter::create(path, &meta, LogWriterOptions::default()).unwrap();
@@ -362,8 +362,7 @@ fn write_log(path: &Path) {
     let mut rng = ChaCha8Rng::seed_from_u64(20_261_213);
     let noise = Normal::new(0.0, NOISE_SIGMA).unwrap();
     let n = (2.5 * FS_HZ) as usize;
-    let f_m = PINION_TEETH * SHAFT_HZ;
-    let per_rev = (FS_HZ / SHAFT_HZ) as usize;
+    let f_m = PINION_TEETH * shaft_hz;
     let x: Vec<f64> = (0..n)
         .map(|i| {
             TONE_A * (2.0 * std::f64::consts::PI * f_m * i as f64 / FS_HZ).sin()
@@ -371,7 +370,13 @@ fn write_log(path: &Path) {
         })
         .collect();
     let t: Vec<f64> = (0..n)
-        .map(|i| if i % per_rev < 20 { 5.0 } else { 0.0 })
+        .map(|i| {
+            if (i as f64 * shaft_hz / FS_HZ).fract() < 0.05 {
+                5.0
+            } else {
+                0.0
+            }
+        })
         .collect();
     w.write_samples(vib, &x).unwrap();
     w.write_samples(tacho, &t).unwrap();
@@ -382,7 +387,7 @@ fn write_log(path: &Path) {
 fn mcap_log_with_tacho_gives_rms_and_tacho_speed() {
     let dir = tmp_dir("mcap");
     let log = dir.join("run.mcap");
-    write_log(&log);
+    write_log(&log, SHAFT_HZ);
     let out_path = dir.join("f.csv");
     let out = run(&[
         "features".as_ref(),
@@ -425,6 +430,38 @@ fn mcap_log_with_tacho_gives_rms_and_tacho_speed() {
         assert!((num(r, "mesh_frequency_hz") - PINION_TEETH * SHAFT_HZ).abs() < 1e-6);
     }
     assert_eq!(num(&rows[1], "window_start_s"), 1.0);
+}
+
+#[test]
+fn tacho_edges_between_samples_give_the_speed_to_a_sample() {
+    // 23.7 Hz: revolutions start between samples. Each rising edge is placed at the first
+    // sample after the true start (minus half a sample, the interpolation at the mid level of
+    // a one-sample step), so each pulse time is off by less than one sample, 1/fs = 0.1 ms.
+    // Over a window the speed is (n - 1) / span with span >= 21 revolutions = 0.886 s, so its
+    // relative error is below 1e-4 / 0.886 = 1.13e-4; the bound 1.2e-4 is that.
+    let shaft_hz = 23.7;
+    let dir = tmp_dir("subsample");
+    let log = dir.join("run.mcap");
+    write_log(&log, shaft_hz);
+    let out_path = dir.join("f.csv");
+    let out = run(&[
+        "features".as_ref(),
+        log.as_os_str(),
+        "--out".as_ref(),
+        out_path.as_os_str(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = read_csv(&out_path);
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r["speed_source"], "tacho");
+        let f = num(r, "shaft_frequency_hz");
+        assert!((f / shaft_hz - 1.0).abs() < 1.2e-4, "{f} vs {shaft_hz}");
+    }
 }
 
 #[test]
