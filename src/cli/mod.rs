@@ -4,6 +4,7 @@
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
 //! JSON object on stdout; logs and progress go to stderr.
 
+mod features;
 mod generate;
 mod simulate;
 mod stiffness;
@@ -25,7 +26,8 @@ gearcm stiffness --gear datasets/gears/spur-22-133.toml --pinion-shift 0.3 --out
 gearcm stiffness --gear datasets/gears/spur-22-133-cracked.toml --revolution --json\n  \
 gearcm study shift --gear datasets/gears/spur-22-133.toml\n  \
 gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap\n  \
-gearcm generate --sweep datasets/sweeps/small.toml --out data/small"
+gearcm generate --sweep datasets/sweeps/small.toml --out data/small\n  \
+gearcm features healthy.mcap --out features.parquet"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -42,6 +44,8 @@ pub struct Cli {
 enum Command {
     /// Mesh stiffness over one mesh period or one revolution.
     Stiffness(stiffness::Args),
+    /// Feature table of MCAP or CSV logs, one row per (file, channel, window).
+    Features(features::Args),
     /// Parameter studies that reproduce the source papers' tables.
     Study(study::Args),
     /// One dynamic run of a scenario, streamed to an MCAP log.
@@ -67,6 +71,7 @@ pub fn main() -> i32 {
         Command::Study(args) => study::run(args, cli.json),
         Command::Simulate(args) => simulate::run(args, cli.json),
         Command::Generate(args) => generate::run(args, cli.json),
+        Command::Features(args) => features::run(args, cli.json),
     };
     match result {
         Ok(code) => code,

@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod config;
+pub mod csv_log;
 pub mod mcap;
 pub mod scenario;
 pub mod table;

@@ -5,6 +5,7 @@ mod cli;
 mod dynamics;
 mod dynamics_study;
 mod features;
+mod features_cli;
 mod geometry;
 mod mcap_io;
 mod signal;
