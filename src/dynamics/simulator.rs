@@ -133,6 +133,9 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     drive: D,
     substeps: u32,
     step_s: f64,
+    sample_period_s: f64,
+    /// Rigid-body inertia referred to the pinion, J = I_p + I_g (r_bp/r_bg)^2 (kg m^2).
+    j_eff: f64,
     sample_index: u64,
     mesh_damping: f64,
     governor_k: f64,
@@ -153,10 +156,11 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     last: Sample,
 }
 
-/// Dot product, summed pairwise to shorten the dependency chain.
+/// `g . x` for the mesh projection `g = [r_bp, -r_bg, 1, -1, 0, 0]`, written out so the zero
+/// and unit entries cost nothing.
 #[inline(always)]
-fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
-    (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]) + (a[4] * b[4] + a[5] * b[5])
+fn project(g: &[f64; DOF], x: &[f64; DOF]) -> f64 {
+    (g[0] * x[0] + g[1] * x[1]) + (x[2] - x[3])
 }
 
 impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
@@ -277,6 +281,8 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             drive,
             substeps,
             step_s,
+            sample_period_s: 1.0 / fs,
+            j_eff,
             sample_index: 0,
             mesh_damping,
             governor_k,
@@ -320,8 +326,8 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let t = self.time_s();
         let drive = self.drive.at(t);
         let mesh = self.mesh_eval(&drive, &q, &v);
-        let d = dot(&self.model.mesh_projection(), &q) - mesh.te;
-        let d_rate = dot(&self.model.mesh_projection(), &v) - mesh.te_rate;
+        let d = project(&self.g, &q) - mesh.te;
+        let d_rate = project(&self.g, &v) - mesh.te_rate;
         let trial = mesh.stiffness * d + self.mesh_damping * d_rate;
         self.in_contact = d > 0.0 && trial > 0.0;
         let force = if self.in_contact { trial } else { 0.0 };
@@ -340,12 +346,12 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
 
     /// Time of the latest sample (s).
     pub fn time_s(&self) -> f64 {
-        self.sample_index as f64 / self.sample_rate_hz()
+        self.sample_index as f64 * self.sample_period_s
     }
 
     /// Output sample rate (Hz).
     pub fn sample_rate_hz(&self) -> f64 {
-        1.0 / (self.step_s * f64::from(self.substeps))
+        1.0 / self.sample_period_s
     }
 
     /// Newmark sub-steps per output sample.
@@ -434,16 +440,17 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         }
     }
 
+    #[inline]
     fn sample(&self, drive: &DriveState, mesh: &MeshEval, force: f64) -> Sample {
         let p = self.model.params();
-        let g = self.model.mesh_projection();
+        let g = &self.g;
         let (q, v) = (&self.q, &self.v);
         Sample {
             time_s: self.time_s(),
             pinion_angle_rad: drive.pinion_angle_rad + q[0],
             gear_angle_rad: drive.pinion_angle_rad * self.gear_ratio + q[1],
             pinion_speed_rad_per_s: drive.pinion_speed_rad_per_s + v[0],
-            dte_m: dot(&g, q) - mesh.te,
+            dte_m: project(g, q) - mesh.te,
             mesh_force_n: force,
             friction_force_n: p.friction_coeff * mesh.friction_sign * force,
             mesh_stiffness_n_per_m: mesh.stiffness,
@@ -460,8 +467,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
                 p.gear_bearing_stiffness_n_per_m * q[5] + p.gear_bearing_damping_n_s_per_m * v[5],
             ],
             input_torque_nm: drive.load_torque_nm * self.gear_ratio
-                + (p.pinion_inertia_kg_m2 + p.gear_inertia_kg_m2 * self.gear_ratio.powi(2))
-                    * drive.pinion_accel_rad_per_s2
+                + self.j_eff * drive.pinion_accel_rad_per_s2
                 - self.governor_k * q[0]
                 - self.governor_c * v[0],
             load_torque_nm: drive.load_torque_nm,
@@ -493,8 +499,8 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let inv = &self.inv_dynamic;
         let k = mesh.stiffness;
         let c = self.mesh_damping;
-        let d_pred = dot(g, &qp) - mesh.te;
-        let rate_pred = dot(g, &vp) - mesh.te_rate;
+        let d_pred = project(g, &qp) - mesh.te;
+        let rate_pred = project(g, &vp) - mesh.te_rate;
         let force_pred = k * d_pred + c * rate_pred;
         let kappa = hh4 * k + h2 * c;
 
@@ -503,7 +509,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         for i in 0..DOF {
             a_free[i] = inv[i] * r[i];
         }
-        let ga_free = dot(g, &a_free);
+        let ga_free = project(g, &a_free);
         // In contact: Sherman-Morrison on the rank-one mesh term.
         let mut y = [0.0; DOF];
         let mut z = [0.0; DOF];
@@ -511,7 +517,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             z[i] = inv[i] * mesh.w[i];
             y[i] = a_free[i] - z[i] * force_pred;
         }
-        let gz = dot(g, &z);
+        let gz = project(g, &z);
         let gy = ga_free - gz * force_pred;
         // The reciprocal depends only on the mesh state, so it is computed off the chain that
         // carries the state from step to step.
@@ -548,18 +554,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
 
     /// Advances by one output sample (all its sub-steps) and returns the sample at its end.
     pub fn step(&mut self) -> Sample {
-        let fs = self.sample_rate_hz();
         let n = self.substeps;
-        let t0 = self.sample_index as f64 / fs;
-        let mut last = None;
-        for j in 1..=n {
-            let t = t0 + f64::from(j) * self.step_s;
-            last = Some(self.newmark_step(t));
+        let t0 = self.time_s();
+        for j in 1..n {
+            self.newmark_step(t0 + f64::from(j) * self.step_s);
         }
         self.sample_index += 1;
-        if let Some((drive, mesh, force)) = last {
-            self.last = self.sample(&drive, &mesh, force);
-        }
+        let (drive, mesh, force) = self.newmark_step(self.time_s());
+        self.last = self.sample(&drive, &mesh, force);
         self.last
     }
 }
