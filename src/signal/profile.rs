@@ -53,6 +53,14 @@ pub struct OperatingProfile {
     speed: SpeedProfile,
     torque: TorqueProfile,
     initial_angle_rad: f64,
+    /// Speed at t = 0 (rad/s).
+    start_rad_per_s: f64,
+    /// Speed at the end of the ramp (rad/s); the start speed when constant.
+    end_rad_per_s: f64,
+    /// Angular acceleration during the ramp (rad/s^2).
+    accel_rad_per_s2: f64,
+    /// Ramp duration (s); 0 when constant.
+    ramp_s: f64,
 }
 
 /// rad/s from rpm.
@@ -128,10 +136,28 @@ impl OperatingProfile {
                 }
             }
         }
+        let (start_rpm, end_rpm, ramp_s) = match speed {
+            SpeedProfile::Constant { speed_rpm } => (speed_rpm, speed_rpm, 0.0),
+            SpeedProfile::Ramp {
+                start_rpm,
+                end_rpm,
+                duration_s,
+            } => (start_rpm, end_rpm, duration_s),
+        };
+        let start_rad_per_s = rad_per_s_from_rpm(start_rpm);
+        let end_rad_per_s = rad_per_s_from_rpm(end_rpm);
         Ok(Self {
             speed,
             torque,
             initial_angle_rad: 0.0,
+            start_rad_per_s,
+            end_rad_per_s,
+            accel_rad_per_s2: if ramp_s > 0.0 {
+                (end_rad_per_s - start_rad_per_s) / ramp_s
+            } else {
+                0.0
+            },
+            ramp_s,
         })
     }
 
@@ -168,30 +194,21 @@ impl OperatingProfile {
 impl Drive for OperatingProfile {
     #[inline]
     fn at(&self, time_s: f64) -> DriveState {
-        let (angle, speed, accel) = match self.speed {
-            SpeedProfile::Constant { speed_rpm } => {
-                let omega = rad_per_s_from_rpm(speed_rpm);
-                (omega * time_s, omega, 0.0)
-            }
-            SpeedProfile::Ramp {
-                start_rpm,
-                end_rpm,
-                duration_s,
-            } => {
-                let w0 = rad_per_s_from_rpm(start_rpm);
-                let w1 = rad_per_s_from_rpm(end_rpm);
-                let alpha = (w1 - w0) / duration_s;
-                if time_s <= duration_s {
-                    (
-                        w0 * time_s + 0.5 * alpha * time_s * time_s,
-                        w0 + alpha * time_s,
-                        alpha,
-                    )
-                } else {
-                    let ramp_angle = 0.5 * (w0 + w1) * duration_s;
-                    (ramp_angle + w1 * (time_s - duration_s), w1, 0.0)
-                }
-            }
+        let (w0, w1, alpha) = (
+            self.start_rad_per_s,
+            self.end_rad_per_s,
+            self.accel_rad_per_s2,
+        );
+        let (angle, speed, accel) = if time_s < self.ramp_s {
+            (
+                w0 * time_s + 0.5 * alpha * time_s * time_s,
+                w0 + alpha * time_s,
+                alpha,
+            )
+        } else {
+            // After the ramp (or always, at constant speed): the ramp's angle, then w1.
+            let ramp_angle = 0.5 * (w0 + w1) * self.ramp_s;
+            (ramp_angle + w1 * (time_s - self.ramp_s), w1, 0.0)
         };
         DriveState {
             pinion_angle_rad: self.initial_angle_rad + angle,
