@@ -36,6 +36,8 @@ pub enum Study {
     Shift,
     /// The ISO 6336-1 Method B cross-check panel (mean and single-pair maximum).
     Iso,
+    /// Seed 000 Table 2: DTE statistics for pinion shift 0..0.5 at damping ratios 0.07..0.10.
+    Dynamics,
 }
 
 /// One case of the study and seed 000's published values (mean x1e9 N/m, std x1e8 N/m).
@@ -154,8 +156,10 @@ const CASES: &[Case] = &[
 ];
 
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
-    if let Study::Iso = args.study {
-        return iso_panel(args, json_out);
+    match args.study {
+        Study::Iso => return iso_panel(args, json_out),
+        Study::Dynamics => return dynamics_table(args, json_out),
+        Study::Shift => {}
     }
     let base = load_gear_file(&args.gear)?.spec;
     let mut rows = Vec::new();
@@ -292,6 +296,157 @@ fn iso_panel(args: &Args, json_out: bool) -> CliResult<i32> {
             g("single_max_n_per_m") / 1e9,
             g("iso6336_single_n_per_m") / 1e9,
             g("single_max_n_per_m") / g("iso6336_single_n_per_m"),
+        );
+    }
+    Ok(0)
+}
+
+/// Seed 000 Table 2: relative change (%) of RMS, SRA, PPV and KV of the DTE against the
+/// unshifted pair, for pinion shift 0.1..0.5 (rows) at damping ratio 0.07, 0.08, 0.09, 0.10.
+const SEED_TABLE_2: [[[f64; 4]; 5]; 4] = [
+    [
+        [5.2, 4.8, 3.5, -1.2],
+        [10.1, 9.3, 7.8, -0.5],
+        [15.3, 14.1, 12.4, 0.8],
+        [20.6, 19.0, 17.5, 2.1],
+        [25.9, 23.8, 22.9, 3.5],
+    ],
+    [
+        [4.9, 4.5, 3.2, -1.0],
+        [9.8, 9.0, 7.5, -0.3],
+        [14.9, 13.7, 12.0, 1.0],
+        [20.1, 18.5, 17.1, 2.3],
+        [25.4, 23.4, 22.5, 3.7],
+    ],
+    [
+        [4.7, 4.3, 3.0, -0.8],
+        [9.5, 8.7, 7.2, -0.1],
+        [14.5, 13.4, 11.7, 1.2],
+        [19.7, 18.1, 16.7, 2.5],
+        [24.9, 22.9, 22.1, 3.9],
+    ],
+    [
+        [4.5, 4.1, 2.8, -0.6],
+        [9.2, 8.4, 6.9, 0.1],
+        [14.1, 13.0, 11.4, 1.4],
+        [19.3, 17.7, 16.3, 2.7],
+        [24.4, 22.5, 21.7, 4.1],
+    ],
+];
+
+/// DTE samples of the seed pair (file `args.gear`) at pinion shift `x1` and damping ratio
+/// `zeta`: 1000 rpm, 3000 N m on the gear, 20 kHz, 0.1..0.3 s (after the start-up transient).
+fn dte_samples(base: &crate::geometry::PairSpec, x1: f64, zeta: f64) -> CliResult<Vec<f64>> {
+    use crate::dynamics::{Simulator, SimulatorConfig, SpurPairModel, SpurPairParams};
+    use crate::signal::{OperatingProfile, SpeedProfile, TorqueProfile};
+    let (pair, _) = PairGeometry::new(base.with_shifts(Some(x1), None))?;
+    let gear_torque_nm = 3000.0;
+    let fs = 20_000.0;
+    let params = SpurPairParams {
+        pinion_mass_kg: pair.pinion.mass_kg,
+        gear_mass_kg: pair.gear.mass_kg,
+        pinion_inertia_kg_m2: pair.pinion.inertia_kg_m2,
+        gear_inertia_kg_m2: pair.gear.inertia_kg_m2,
+        pinion_base_radius_m: pair.pinion.base_radius_m,
+        gear_base_radius_m: pair.gear.base_radius_m,
+        pinion_bearing_stiffness_n_per_m: 1e10,
+        gear_bearing_stiffness_n_per_m: 1e10,
+        pinion_bearing_damping_n_s_per_m: 1e3,
+        gear_bearing_damping_n_s_per_m: 1e3,
+        mesh_damping_ratio: zeta,
+        friction_coeff: 0.0,
+        pitch_point_roll_m: pair.pitch_point_m,
+    };
+    let load_n = gear_torque_nm / pair.gear.base_radius_m;
+    let table = crate::stiffness::MeshTable::new(
+        &MeshModel::new(pair, Quadrature::default()),
+        256,
+        load_n,
+    )?;
+    let drive = OperatingProfile::new(
+        SpeedProfile::Constant { speed_rpm: 1000.0 },
+        TorqueProfile::Constant {
+            torque_nm: gear_torque_nm,
+        },
+    )?;
+    let mut sim = Simulator::new(
+        SpurPairModel::new(params)?,
+        table,
+        drive,
+        SimulatorConfig::new(fs),
+    )?;
+    let mut out = Vec::with_capacity((0.2 * fs) as usize);
+    for i in 0..(0.3 * fs) as usize {
+        let s = sim.step();
+        if i as f64 >= 0.1 * fs {
+            out.push(s.dte_m);
+        }
+    }
+    Ok(out)
+}
+
+fn dynamics_table(args: &Args, json_out: bool) -> CliResult<i32> {
+    use crate::features::time_stats;
+    let base = load_gear_file(&args.gear)?.spec;
+    let dampings = [0.07, 0.08, 0.09, 0.10];
+    let stats = |x: &[f64]| {
+        let t = time_stats(x);
+        [t.rms, t.sra, t.ppv, t.kurtosis]
+    };
+    let mut rows = Vec::new();
+    for (j, &zeta) in dampings.iter().enumerate() {
+        let d0 = dte_samples(&base, 0.0, zeta)?;
+        let fluct = |d: &[f64]| {
+            let m = d.iter().sum::<f64>() / d.len() as f64;
+            d.iter().map(|v| v - m).collect::<Vec<f64>>()
+        };
+        let (s0, f0) = (stats(&d0), stats(&fluct(&d0)));
+        for i in 1..=5 {
+            let x1 = i as f64 / 10.0;
+            let d = dte_samples(&base, x1, zeta)?;
+            let (s, f) = (stats(&d), stats(&fluct(&d)));
+            let pct = |a: [f64; 4], b: [f64; 4]| {
+                (0..4)
+                    .map(|k| 100.0 * (a[k] / b[k] - 1.0))
+                    .collect::<Vec<f64>>()
+            };
+            rows.push(json!({
+                "pinion_shift": x1, "damping_ratio": zeta,
+                "dte_pct": pct(s, s0), "fluctuation_pct": pct(f, f0),
+                "seed_pct": SEED_TABLE_2[j][i - 1],
+                "dte_rms_m": s[0], "dte_kurtosis": s[3], "fluctuation_rms_m": f[0], "fluctuation_kurtosis": f[3],
+            }));
+        }
+    }
+    if json_out {
+        print_json(&json!({ "rows": rows, "order": ["rms", "sra", "ppv", "kurtosis"] }));
+        return Ok(0);
+    }
+    println!(
+        "Seed 000 Table 2: relative change (%) against x1 = 0 of RMS / SRA / PPV / KV of the DTE"
+    );
+    println!("(1000 rpm, 3000 N m on the gear, no friction, 20 kHz, 0.1-0.3 s)");
+    println!();
+    println!(
+        "| x1 | zeta | DTE incl. mean: RMS SRA PPV KV | fluctuation: RMS SRA PPV KV | seed: RMS SRA PPV KV |"
+    );
+    println!("|---|---|---|---|---|");
+    let f = |v: &serde_json::Value| {
+        v.as_array().map_or(String::new(), |a| {
+            a.iter()
+                .map(|x| format!("{:+.1}", x.as_f64().unwrap_or(f64::NAN)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+    };
+    for r in &rows {
+        println!(
+            "| {} | {} | {} | {} | {} |",
+            r["pinion_shift"],
+            r["damping_ratio"],
+            f(&r["dte_pct"]),
+            f(&r["fluctuation_pct"]),
+            f(&r["seed_pct"])
         );
     }
     Ok(0)
