@@ -176,21 +176,13 @@ fn prepare(input: &RunInput) -> CliResult<Prepared> {
     }
     let r_bp = pair.pinion.base_radius_m;
     let r_bg = pair.gear.base_radius_m;
-    let params = SpurPairParams {
-        pinion_mass_kg: pair.pinion.mass_kg,
-        gear_mass_kg: pair.gear.mass_kg,
-        pinion_inertia_kg_m2: pair.pinion.inertia_kg_m2,
-        gear_inertia_kg_m2: pair.gear.inertia_kg_m2,
-        pinion_base_radius_m: r_bp,
-        gear_base_radius_m: r_bg,
-        pinion_bearing_stiffness_n_per_m: dy.bearing_stiffness_n_per_m,
-        gear_bearing_stiffness_n_per_m: dy.bearing_stiffness_n_per_m,
-        pinion_bearing_damping_n_s_per_m: dy.bearing_damping_n_s_per_m,
-        gear_bearing_damping_n_s_per_m: dy.bearing_damping_n_s_per_m,
-        mesh_damping_ratio: dy.damping_ratio,
-        friction_coeff: dy.friction_coeff,
-        pitch_point_roll_m: r_bp * pair.operating_pressure_angle_rad.tan(),
-    };
+    let params = SpurPairParams::from_pair(
+        &pair,
+        dy.bearing_stiffness_n_per_m,
+        dy.bearing_damping_n_s_per_m,
+        dy.damping_ratio,
+        dy.friction_coeff,
+    );
     let model = SpurPairModel::new(params).with_context(|| format!("{at}: [dynamics]"))?;
 
     // The gear carries the pinion torque times r_bg / r_bp (= z2 / z1).

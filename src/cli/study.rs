@@ -342,21 +342,7 @@ fn dte_samples(base: &crate::geometry::PairSpec, x1: f64, zeta: f64) -> CliResul
     let (pair, _) = PairGeometry::new(base.with_shifts(Some(x1), None))?;
     let gear_torque_nm = 3000.0;
     let fs = 20_000.0;
-    let params = SpurPairParams {
-        pinion_mass_kg: pair.pinion.mass_kg,
-        gear_mass_kg: pair.gear.mass_kg,
-        pinion_inertia_kg_m2: pair.pinion.inertia_kg_m2,
-        gear_inertia_kg_m2: pair.gear.inertia_kg_m2,
-        pinion_base_radius_m: pair.pinion.base_radius_m,
-        gear_base_radius_m: pair.gear.base_radius_m,
-        pinion_bearing_stiffness_n_per_m: 1e10,
-        gear_bearing_stiffness_n_per_m: 1e10,
-        pinion_bearing_damping_n_s_per_m: 1e3,
-        gear_bearing_damping_n_s_per_m: 1e3,
-        mesh_damping_ratio: zeta,
-        friction_coeff: 0.0,
-        pitch_point_roll_m: pair.pitch_point_m,
-    };
+    let params = SpurPairParams::from_pair(&pair, 1e10, 1e3, zeta, 0.0);
     let load_n = gear_torque_nm / pair.gear.base_radius_m;
     let table = crate::stiffness::MeshTable::new(
         &MeshModel::new(pair, Quadrature::default()),

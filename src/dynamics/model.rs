@@ -43,6 +43,32 @@ pub struct SpurPairParams {
 }
 
 impl SpurPairParams {
+    /// Parameters of a built pair geometry (masses, inertias, base radii, pitch point), with
+    /// the bearing and damping values that the geometry does not hold.
+    pub fn from_pair(
+        pair: &crate::geometry::PairGeometry,
+        bearing_stiffness_n_per_m: f64,
+        bearing_damping_n_s_per_m: f64,
+        mesh_damping_ratio: f64,
+        friction_coeff: f64,
+    ) -> Self {
+        Self {
+            pinion_mass_kg: pair.pinion.mass_kg,
+            gear_mass_kg: pair.gear.mass_kg,
+            pinion_inertia_kg_m2: pair.pinion.inertia_kg_m2,
+            gear_inertia_kg_m2: pair.gear.inertia_kg_m2,
+            pinion_base_radius_m: pair.pinion.base_radius_m,
+            gear_base_radius_m: pair.gear.base_radius_m,
+            pinion_bearing_stiffness_n_per_m: bearing_stiffness_n_per_m,
+            gear_bearing_stiffness_n_per_m: bearing_stiffness_n_per_m,
+            pinion_bearing_damping_n_s_per_m: bearing_damping_n_s_per_m,
+            gear_bearing_damping_n_s_per_m: bearing_damping_n_s_per_m,
+            mesh_damping_ratio,
+            friction_coeff,
+            pitch_point_roll_m: pair.pitch_point_m,
+        }
+    }
+
     /// The spur pair of seed 000, Table 1: z 22/133, m 5 mm, pressure angle 20 deg (unshifted, so
     /// the operating pressure angle is 20 deg), masses 3.08 / 147.61 kg, bearing stiffness
     /// 1e10 N/m. Base radii `m z cos(20 deg) / 2` = 51.68 mm and 312.45 mm.
