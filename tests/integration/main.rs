@@ -6,6 +6,7 @@ mod dynamics;
 mod dynamics_study;
 mod features;
 mod features_cli;
+mod features_crack;
 mod geometry;
 mod mcap_io;
 mod signal;
