@@ -114,7 +114,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         .map(|p| p.stiffness_n_per_m)
         .fold(0.0, f64::max);
     if let Some(out) = &args.out {
-        curve_table(&curve, &model)
+        curve_table(&curve)
             .write(out)
             .with_context(|| format!("writing {}", out.display()))?;
     }
@@ -198,9 +198,8 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
 
 /// The curve as a table: pinion angle, total stiffness, loaded TE and, per pair slot, the
 /// pair's stiffness, load share and teeth.
-pub(crate) fn curve_table(curve: &MeshCurve, model: &MeshModel) -> Table {
+pub(crate) fn curve_table(curve: &MeshCurve) -> Table {
     let slots = curve.points.iter().map(|p| p.pair_count).max().unwrap_or(0);
-    let _ = model;
     let mut t = Table::default();
     let col = |f: &dyn Fn(&crate::stiffness::MeshPoint) -> f64| {
         Column::F64(curve.points.iter().map(f).collect())

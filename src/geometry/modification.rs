@@ -132,16 +132,14 @@ impl LeadCrowning {
         if let Some(l) = self.length_m
             && !(l > 0.0 && l <= face_width_m / 2.0)
         {
-            {
-                return Err(bad(
-                    "length_mm",
-                    l * 1e3,
-                    &format!(
-                        "expected 0..half the face width ({:.3} mm)",
-                        face_width_m * 500.0
-                    ),
-                ));
-            }
+            return Err(bad(
+                "length_mm",
+                l * 1e3,
+                &format!(
+                    "expected 0..half the face width ({:.3} mm)",
+                    face_width_m * 500.0
+                ),
+            ));
         }
         if !self.circular_arc && !(self.order >= 1.0 && self.order <= 10.0) {
             return Err(bad("order", self.order, "expected an order in 1..10"));

@@ -342,17 +342,15 @@ impl ToothProfile {
                     && v0 < 0.0
                     && v >= 0.0
                 {
-                    {
-                        let (mut a, mut b) = (phi0, phi);
-                        for _ in 0..80 {
-                            let mid = 0.5 * (a + b);
-                            match g(mid) {
-                                Some(vm) if vm < 0.0 => a = mid,
-                                _ => b = mid,
-                            }
+                    let (mut a, mut b) = (phi0, phi);
+                    for _ in 0..80 {
+                        let mid = 0.5 * (a + b);
+                        match g(mid) {
+                            Some(vm) if vm < 0.0 => a = mid,
+                            _ => b = mid,
                         }
-                        return 0.5 * (a + b);
                     }
+                    return 0.5 * (a + b);
                 }
                 prev = Some((phi, v));
             }

@@ -206,8 +206,6 @@ fn seed_shift_study_moves_with_iso_where_iso_moves() {
                 let start = aw * a_w.sin() - (r_a2 * r_a2 - r_b2 * r_b2).sqrt();
                 let r_b1 = 0.055 * alpha.cos();
                 let sap = (start.max(0.0).powi(2) + r_b1 * r_b1).sqrt();
-                let (p, _) = PairGeometry::new(base.with_shifts(Some(0.0), None)).unwrap();
-                let _ = p;
                 assert!(start < 0.0 || sap < 0.0555, "x {x1}/{x2}: start {start}");
             }
             Err(e) => panic!("x {x1}/{x2}: {e}"),
