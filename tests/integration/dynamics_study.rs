@@ -58,8 +58,8 @@ fn dte_std_grows_with_positive_pinion_shift_and_damping_lowers_the_fluctuation()
     // neither the standard deviation nor the peak-to-peak. Tolerance on "not raise": 0.5 %, the
     // integrator's convergence bound (dynamics tests).
     //
-    // The peak-to-peak is not monotonic in the shift here (9.43, 10.76, 10.33, 9.50, 9.88,
-    // 10.21 um at zeta 0.07): its quasi-static part F (1/k_min - 1/k_max) even falls slightly
+    // The peak-to-peak is not monotonic in the shift here (`gearcm study dynamics`, same
+    // settings: +14.0, +9.5, +0.7, +4.7, +8.2 % against x1 = 0 at zeta 0.07): its quasi-static part F (1/k_min - 1/k_max) even falls slightly
     // (single-pair stiffness +2.6 %, double +3.4 % from x1 0 to 0.5), and the ringing at each
     // change of the number of pairs adds a shift-dependent overshoot. So it is not asserted.
     let shifts = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5];

@@ -12,4 +12,5 @@ mod mcap_io;
 mod signal;
 mod simulate;
 mod stiffness;
+mod support;
 mod tolerance;

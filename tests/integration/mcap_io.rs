@@ -871,16 +871,8 @@ fn message_encoding_is_packed_protobuf() {
 
 #[test]
 fn python_reader_reads_gearcm_log() {
-    let python = match std::env::var("GEARCM_PYTHON") {
-        Ok(python) => python,
-        Err(_) if std::env::var_os("CI").is_none() => {
-            eprintln!(
-                "skipping python_reader_reads_gearcm_log: set GEARCM_PYTHON to a Python with \
-                 the packages of tests/python/requirements.txt (CI sets it)"
-            );
-            return;
-        }
-        Err(_) => panic!("CI is set but GEARCM_PYTHON is not: .ci/run must create the venv"),
+    let Some(python) = crate::support::reference_python("python_reader_reads_gearcm_log") else {
+        return;
     };
     let dir = test_dir("python");
     let path = dir.join("sim.mcap");

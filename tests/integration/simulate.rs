@@ -326,16 +326,9 @@ fn generate_writes_logs_and_labels_and_reports_a_bad_point() {
 
 #[test]
 fn python_reader_reads_a_simulated_log() {
-    let python = match std::env::var("GEARCM_PYTHON") {
-        Ok(python) => python,
-        Err(_) if std::env::var_os("CI").is_none() => {
-            eprintln!(
-                "skipping python_reader_reads_a_simulated_log: set GEARCM_PYTHON to a Python with \
-                 the packages of tests/python/requirements.txt (CI sets it)"
-            );
-            return;
-        }
-        Err(_) => panic!("CI is set but GEARCM_PYTHON is not: .ci/run must create the venv"),
+    let Some(python) = crate::support::reference_python("python_reader_reads_a_simulated_log")
+    else {
+        return;
     };
     let dir = test_dir("python");
     let log = dir.join("sim.mcap");
