@@ -25,7 +25,7 @@ use crate::io::table::{Column, Table};
 use super::{CliResult, print_json};
 
 /// Version of the feature table's layout, written in its `schema_version` column.
-pub const FEATURE_SCHEMA_VERSION: u64 = 1;
+pub const FEATURE_SCHEMA_VERSION: u64 = 2;
 
 /// Rows of a CSV log read at a time.
 const CSV_BLOCK_ROWS: usize = 8192;
@@ -61,6 +61,14 @@ pub struct Args {
     /// Output feature table (.parquet or .csv).
     #[arg(long)]
     pub out: PathBuf,
+    /// How the logs are read.
+    #[command(flatten)]
+    pub input: InputArgs,
+}
+
+/// How logs are read into features (shared by `features` and `compare`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct InputArgs {
     /// Sampling rate of CSV logs (Hz); required for CSV, ignored for MCAP (which stores it).
     #[arg(long)]
     pub sample_rate_hz: Option<f64>,
@@ -77,12 +85,18 @@ pub struct Args {
 }
 
 /// One row of the table before it is written.
-struct Row {
-    file: String,
-    channel: String,
-    unit: String,
-    window_start_s: f64,
-    features: WindowFeatures,
+pub(crate) struct Row {
+    pub(crate) file: String,
+    pub(crate) channel: String,
+    pub(crate) unit: String,
+    pub(crate) window_start_s: f64,
+    /// Window start as microseconds since the Unix epoch (UTC), where the log gives its start.
+    pub(crate) window_start_utc_us: Option<i64>,
+    /// Pinion torque of the run (N m), where the log's metadata gives it.
+    pub(crate) load_nm: Option<f64>,
+    /// The log's label (metadata), empty when none.
+    pub(crate) label: String,
+    pub(crate) features: WindowFeatures,
 }
 
 /// What one file gave.
@@ -92,78 +106,88 @@ struct FileOutcome {
 }
 
 /// Settings shared by every file.
-struct Settings {
+pub(crate) struct Settings {
     window_s: f64,
     sample_rate_hz: Option<f64>,
     teeth: Option<(u32, u32)>,
     shaft_hz: Option<f64>,
 }
 
-/// Runs `gearcm features`.
-pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
-    if !(args.window_s.is_finite() && args.window_s > 0.0) {
+/// Settings shared by every file, checked.
+pub(crate) fn settings(input: &InputArgs, logs: &[PathBuf]) -> CliResult<Settings> {
+    if !(input.window_s.is_finite() && input.window_s > 0.0) {
         bail!(
             "--window-s {}: the window length must be a finite positive number of seconds",
-            args.window_s
+            input.window_s
         );
     }
-    if let Some(fs) = args.sample_rate_hz
+    if let Some(fs) = input.sample_rate_hz
         && !(fs.is_finite() && fs > 0.0)
     {
         bail!("--sample-rate-hz {fs}: the sampling rate must be a finite positive number of Hz");
     }
-    if let Some(f) = args.shaft_hz
+    if let Some(f) = input.shaft_hz
         && !(f.is_finite() && f > 0.0)
     {
         bail!("--shaft-hz {f}: the shaft speed must be a finite positive number of Hz");
     }
-    if args.sample_rate_hz.is_none()
-        && let Some(csv) = args.logs.iter().find(|p| is_csv_path(p))
+    if input.sample_rate_hz.is_none()
+        && let Some(csv) = logs.iter().find(|p| is_csv_path(p))
     {
         bail!(
             "{}: a CSV log carries no sampling rate: give --sample-rate-hz",
             csv.display()
         );
     }
-    let teeth = match &args.gear {
+    let teeth = match &input.gear {
         Some(path) => {
             let g = load_gear_file(path)?;
             Some((g.spec.pinion.teeth, g.spec.gear.teeth))
         }
         None => None,
     };
-    let settings = Settings {
-        window_s: args.window_s,
-        sample_rate_hz: args.sample_rate_hz,
+    Ok(Settings {
+        window_s: input.window_s,
+        sample_rate_hz: input.sample_rate_hz,
         teeth,
-        shaft_hz: args.shaft_hz,
-    };
+        shaft_hz: input.shaft_hz,
+    })
+}
 
-    let bar = if json_out {
+/// What a set of files gave: rows sorted by (file, channel, window), per-file summaries and
+/// the files that failed (with the reason).
+pub(crate) struct Extracted {
+    pub(crate) rows: Vec<Row>,
+    pub(crate) files: Vec<serde_json::Value>,
+    pub(crate) failed: Vec<(PathBuf, String)>,
+}
+
+/// Extracts the features of `logs` in parallel, with a progress bar unless `quiet`; a file
+/// that fails is reported on stderr and listed, the others are kept.
+pub(crate) fn extract(logs: &[PathBuf], settings: &Settings, quiet: bool) -> Extracted {
+    let bar = if quiet {
         indicatif::ProgressBar::hidden()
     } else {
-        let bar = indicatif::ProgressBar::new(args.logs.len() as u64);
+        let bar = indicatif::ProgressBar::new(logs.len() as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} files {msg}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         bar
     };
-    let outcomes: Vec<Result<FileOutcome, anyhow::Error>> = args
-        .logs
+    let outcomes: Vec<Result<FileOutcome, anyhow::Error>> = logs
         .par_iter()
         .map(|path| {
-            let r = process_file(path, &settings);
+            let r = process_file(path, settings);
             bar.inc(1);
             r
         })
         .collect();
     bar.finish_and_clear();
-
     let mut rows = Vec::new();
     let mut files = Vec::new();
     let mut failed = Vec::new();
-    for (path, outcome) in args.logs.iter().zip(outcomes) {
+    for (path, outcome) in logs.iter().zip(outcomes) {
         match outcome {
             Ok(o) => {
                 rows.extend(o.rows);
@@ -172,7 +196,7 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             Err(e) => {
                 let msg = one_line(&e);
                 eprintln!("warning: skipped {}: {msg}", path.display());
-                failed.push(json!({ "file": path.display().to_string(), "error": msg }));
+                failed.push((path.clone(), msg));
             }
         }
     }
@@ -182,6 +206,25 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             .then_with(|| a.channel.cmp(&b.channel))
             .then_with(|| a.window_start_s.total_cmp(&b.window_start_s))
     });
+    Extracted {
+        rows,
+        files,
+        failed,
+    }
+}
+
+/// Runs `gearcm features`.
+pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    let settings = settings(&args.input, &args.logs)?;
+    let Extracted {
+        rows,
+        files,
+        failed,
+    } = extract(&args.logs, &settings, json_out);
+    let failed: Vec<serde_json::Value> = failed
+        .iter()
+        .map(|(p, e)| json!({ "file": p.display().to_string(), "error": e }))
+        .collect();
 
     if rows.is_empty() {
         let reason = format!(
@@ -215,7 +258,7 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "out": written.display().to_string(),
             "columns": table.columns.len(),
             "schema_version": FEATURE_SCHEMA_VERSION,
-            "window_s": args.window_s,
+            "window_s": args.input.window_s,
         }));
     } else {
         println!(
@@ -238,7 +281,7 @@ fn one_line(e: &anyhow::Error) -> String {
 }
 
 /// The feature table: identification columns, then [`WindowFeatures::columns`].
-fn feature_table(rows: &[Row]) -> Table {
+pub(crate) fn feature_table(rows: &[Row]) -> Table {
     let mut t = Table::default();
     t.push(
         "file",
@@ -255,6 +298,18 @@ fn feature_table(rows: &[Row]) -> Table {
     t.push(
         "window_start_s",
         Column::F64(rows.iter().map(|r| r.window_start_s).collect()),
+    );
+    t.push(
+        "window_start_utc_us",
+        Column::OptI64(rows.iter().map(|r| r.window_start_utc_us).collect()),
+    );
+    t.push(
+        "load_nm",
+        Column::F64(rows.iter().map(|r| r.load_nm.unwrap_or(f64::NAN)).collect()),
+    );
+    t.push(
+        "label",
+        Column::Str(rows.iter().map(|r| r.label.clone()).collect()),
     );
     t.push(
         "nonfinite_samples",
@@ -317,6 +372,10 @@ struct ChannelWindows {
     extractor: Extractor,
     run: RunState,
     rows: Vec<Row>,
+    /// Time of sample 0 (ns since the Unix epoch), where the log gives it.
+    start_time_ns: Option<u64>,
+    load_nm: Option<f64>,
+    label: String,
     dropped_windows: u64,
     dropped_samples: u64,
     nonfinite_samples: u64,
@@ -347,6 +406,9 @@ impl ChannelWindows {
             extractor,
             run: RunState::default(),
             rows: Vec::new(),
+            start_time_ns: None,
+            load_nm: None,
+            label: String::new(),
             dropped_windows: 0,
             dropped_samples: 0,
             nonfinite_samples: 0,
@@ -403,6 +465,11 @@ impl ChannelWindows {
                     channel: self.channel.clone(),
                     unit: self.unit.clone(),
                     window_start_s,
+                    window_start_utc_us: self
+                        .start_time_ns
+                        .map(|t0| (t0 / 1000) as i64 + (window_start_s * 1e6).round() as i64),
+                    load_nm: self.load_nm,
+                    label: self.label.clone(),
                     features,
                 });
                 self.buf.clear();
@@ -602,6 +669,15 @@ fn tacho_pulses(reader: &LogReader, channel: usize) -> CliResult<Option<Vec<f64>
     Ok(Some(pulses))
 }
 
+/// The pinion torque (N m) of a gearcm simulation, from the `config` key of its metadata
+/// (`{"scenario": {"operating": {"torque_nm": ...}}}`); `None` for other logs.
+fn metadata_torque_nm(extra: &std::collections::BTreeMap<String, String>) -> Option<f64> {
+    let config: serde_json::Value = serde_json::from_str(extra.get("config")?).ok()?;
+    config["scenario"]["operating"]["torque_nm"]
+        .as_f64()
+        .filter(|t| t.is_finite())
+}
+
 fn process_mcap(path: &Path, settings: &Settings) -> CliResult<FileOutcome> {
     let file = path.display().to_string();
     let reader = LogReader::open(path)?;
@@ -666,6 +742,16 @@ fn process_mcap(path: &Path, settings: &Settings) -> CliResult<FileOutcome> {
         })
         .collect::<CliResult<Vec<_>>>()
         .with_context(|| file.clone())?;
+    let load_nm = reader.metadata().and_then(|m| metadata_torque_nm(&m.extra));
+    let label = reader
+        .metadata()
+        .map(|m| m.label.clone())
+        .unwrap_or_default();
+    for ch in channels.iter_mut() {
+        ch.start_time_ns = reader.start_time_ns();
+        ch.load_nm = load_nm;
+        ch.label = label.clone();
+    }
     // Index in `channels` of each reader channel, for the vibration ones.
     let mut slot = vec![None; reader.channels().len()];
     for (k, &i) in vib.iter().enumerate() {

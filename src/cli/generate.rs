@@ -541,7 +541,51 @@ fn labels_table(points: &[Point], results: &[PointResult], inputs: &[Option<RunI
     t
 }
 
+/// What a sweep gave.
+pub(crate) struct Generated {
+    /// Name of the data set.
+    pub name: String,
+    /// Points in the sweep.
+    pub points: usize,
+    /// Written logs: path, label, seed and samples.
+    pub logs: Vec<(PathBuf, String, u64, u64)>,
+    /// JSON of the logs (as `--json` prints them).
+    pub logs_json: Vec<serde_json::Value>,
+    /// Failed points.
+    pub failed: Vec<serde_json::Value>,
+    /// `labels.parquet`.
+    pub labels_path: PathBuf,
+}
+
+/// Runs `gearcm generate`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    let g = generate(args, json_out)?;
+    let ok = g.logs.len();
+    if json_out {
+        print_json(&json!({
+            "name": g.name,
+            "logs": g.logs_json,
+            "count": ok,
+            "failed": g.failed,
+            "points": g.points,
+            "labels": g.labels_path.display().to_string(),
+            "out": args.out.display().to_string(),
+        }));
+    } else {
+        println!(
+            "{}: {ok} of {} logs written to {}, labels in {}",
+            g.name,
+            g.points,
+            args.out.display(),
+            g.labels_path.display()
+        );
+    }
+    Ok(0)
+}
+
+/// Runs a sweep (progress bar unless `quiet`); errors when every point fails.
+pub(crate) fn generate(args: &Args, quiet: bool) -> CliResult<Generated> {
+    let json_out = quiet;
     let at = args.sweep.display().to_string();
     let text = std::fs::read_to_string(&args.sweep)
         .with_context(|| format!("{at}: cannot read the file"))?;
@@ -622,43 +666,35 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         .with_context(|| format!("writing {}", labels_path.display()))?;
     let mut failed = Vec::new();
     let mut logs = Vec::new();
+    let mut logs_json = Vec::new();
     for r in &results {
         match &r.outcome {
-            Ok(o) => logs.push(json!({
-                "file": args.out.join(&r.file).display().to_string(),
-                "label": r.label,
-                "seed": r.seed,
-                "samples": o.samples,
-                "dte_rms_m": o.stats.dte_rms_m,
-            })),
+            Ok(o) => {
+                let path = args.out.join(&r.file);
+                logs_json.push(json!({
+                    "file": path.display().to_string(),
+                    "label": r.label,
+                    "seed": r.seed,
+                    "samples": o.samples,
+                    "dte_rms_m": o.stats.dte_rms_m,
+                }));
+                logs.push((path, r.label.clone(), r.seed, o.samples));
+            }
             Err(e) => {
                 eprintln!("error: {}: {e}", r.file);
                 failed.push(json!({ "file": r.file, "error": e }));
             }
         }
     }
-    let ok = logs.len();
-    if json_out {
-        print_json(&json!({
-            "name": sweep.name,
-            "logs": logs,
-            "count": ok,
-            "failed": failed,
-            "points": points.len(),
-            "labels": labels_path.display().to_string(),
-            "out": args.out.display().to_string(),
-        }));
-    } else {
-        println!(
-            "{}: {ok} of {} logs written to {}, labels in {}",
-            sweep.name,
-            points.len(),
-            args.out.display(),
-            labels_path.display()
-        );
-    }
-    if ok == 0 {
+    if logs.is_empty() {
         anyhow::bail!("{at}: every point of the sweep failed (see the messages above)");
     }
-    Ok(0)
+    Ok(Generated {
+        name: sweep.name,
+        points: points.len(),
+        logs,
+        logs_json,
+        failed,
+        labels_path,
+    })
 }

@@ -4,6 +4,8 @@
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
 //! JSON object on stdout; logs and progress go to stderr.
 
+mod baseline;
+mod compare;
 mod features;
 mod generate;
 mod simulate;
@@ -52,6 +54,10 @@ enum Command {
     Simulate(simulate::Args),
     /// A labelled data set: many simulated logs plus labels.parquet.
     Generate(generate::Args),
+    /// Healthy baseline from feature tables (data-driven) or simulations (model-based).
+    Baseline(baseline::Args),
+    /// Logs or feature tables against a baseline: flags, status, score and diagnosis.
+    Compare(compare::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -72,6 +78,8 @@ pub fn main() -> i32 {
         Command::Simulate(args) => simulate::run(args, cli.json),
         Command::Generate(args) => generate::run(args, cli.json),
         Command::Features(args) => features::run(args, cli.json),
+        Command::Baseline(args) => baseline::run(args, cli.json),
+        Command::Compare(args) => compare::run(args, cli.json),
     };
     match result {
         Ok(code) => code,

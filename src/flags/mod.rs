@@ -10,6 +10,15 @@
 //! * Persistence: a level is reported only when at least `k` of the last `n` windows reach it,
 //!   so a single spike does not raise a flag.
 
+pub mod compare;
+pub mod diagnosis;
+
+pub use compare::{
+    ChannelVerdict, CompareOptions, FeatureDeviation, LogVerdict, MONITORED, WindowVerdict,
+    compare, unanalysed_log,
+};
+pub use diagnosis::{Diagnosis, Finding};
+
 use crate::baseline::RobustStats;
 
 /// Flag level, ordered.
@@ -36,7 +45,7 @@ impl Level {
 }
 
 /// Thresholds on `|z|` and the scale floor.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Thresholds {
     /// `|z|` from which a window is an alert.
     pub alert: f64,
@@ -62,11 +71,16 @@ impl Default for Thresholds {
 impl Thresholds {
     /// Robust deviation `z` of `x` from `baseline`.
     pub fn deviation(&self, x: f64, baseline: &RobustStats) -> f64 {
-        let scale = baseline
+        (x - baseline.median) / self.scale(baseline)
+    }
+
+    /// The scale a deviation divides by: `max(1.4826 MAD, relative_floor |median|,
+    /// absolute_floor)`.
+    pub fn scale(&self, baseline: &RobustStats) -> f64 {
+        baseline
             .sigma()
             .max(self.relative_floor * baseline.median.abs())
-            .max(self.absolute_floor);
-        (x - baseline.median) / scale
+            .max(self.absolute_floor)
     }
 
     /// Level of one window from its deviation (NaN deviation: `None`, the window could not be
@@ -85,7 +99,7 @@ impl Thresholds {
 }
 
 /// `k` of the last `n` windows must reach a level before it is reported.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct Persistence {
     /// Windows that must reach the level.
     pub k: usize,

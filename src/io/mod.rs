@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod config;
 pub mod csv_log;
+pub mod feature_table;
 pub mod mcap;
 pub mod scenario;
 pub mod table;

@@ -5,7 +5,10 @@
 
 use std::path::{Path, PathBuf};
 
-use polars::prelude::{Column as PlColumn, DataFrame, ParquetCompression, ParquetWriter};
+use polars::prelude::{
+    Column as PlColumn, DataFrame, DataType, ParquetCompression, ParquetReader, ParquetWriter,
+    SerReader,
+};
 
 use super::atomic::{AtomicError, write_with};
 
@@ -18,6 +21,8 @@ pub enum Column {
     U64(Vec<u64>),
     /// Signed integers.
     I64(Vec<i64>),
+    /// Signed integers with missing values (written as null).
+    OptI64(Vec<Option<i64>>),
     /// Text.
     Str(Vec<String>),
 }
@@ -28,6 +33,7 @@ impl Column {
             Column::F64(v) => v.len(),
             Column::U64(v) => v.len(),
             Column::I64(v) => v.len(),
+            Column::OptI64(v) => v.len(),
             Column::Str(v) => v.len(),
         }
     }
@@ -72,6 +78,14 @@ pub enum TableError {
         /// The error.
         message: String,
     },
+    /// Reading a table failed.
+    #[error("{path}: cannot read the table: {message}")]
+    Read {
+        /// The input path.
+        path: PathBuf,
+        /// The error.
+        message: String,
+    },
     /// Parquet writing failed.
     #[error("{path}: cannot write Parquet: {message}")]
     Parquet {
@@ -105,6 +119,114 @@ impl Table {
             }
         }
         Ok(())
+    }
+
+    /// The column named `name`.
+    pub fn column(&self, name: &str) -> Option<&Column> {
+        self.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c)
+    }
+
+    /// Reads a table written by [`Table::write`] (or any Parquet or CSV table): `.parquet` or
+    /// `.csv` by the extension. Numeric columns come back as [`Column::F64`] (a null or an
+    /// empty CSV field as NaN), text columns as [`Column::Str`]; a CSV column is numeric when
+    /// every non-empty field parses as a number.
+    pub fn read(path: &Path) -> Result<Table, TableError> {
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        match extension.as_str() {
+            "csv" => Self::read_csv(path),
+            "parquet" => Self::read_parquet(path),
+            _ => Err(TableError::Format {
+                path: path.to_path_buf(),
+                extension,
+            }),
+        }
+    }
+
+    fn read_csv(path: &Path) -> Result<Table, TableError> {
+        let err = |message: String| TableError::Read {
+            path: path.to_path_buf(),
+            message,
+        };
+        let mut r = csv::Reader::from_path(path).map_err(|e| err(e.to_string()))?;
+        let names: Vec<String> = r
+            .headers()
+            .map_err(|e| err(e.to_string()))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let mut fields: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+        for (line, record) in r.records().enumerate() {
+            let record = record.map_err(|e| err(format!("record {}: {e}", line + 1)))?;
+            if record.len() != names.len() {
+                return Err(err(format!(
+                    "record {} has {} fields, the header {}",
+                    line + 1,
+                    record.len(),
+                    names.len()
+                )));
+            }
+            for (c, f) in record.iter().enumerate() {
+                fields[c].push(f.to_string());
+            }
+        }
+        let mut t = Table::default();
+        for (name, values) in names.into_iter().zip(fields) {
+            let numeric: Option<Vec<f64>> = values
+                .iter()
+                .map(|v| {
+                    if v.is_empty() {
+                        Some(f64::NAN)
+                    } else {
+                        v.parse::<f64>().ok()
+                    }
+                })
+                .collect();
+            let all_empty = values.iter().all(String::is_empty);
+            match numeric {
+                Some(v) if !all_empty || values.is_empty() => t.push(name, Column::F64(v)),
+                _ => t.push(name, Column::Str(values)),
+            }
+        }
+        Ok(t)
+    }
+
+    fn read_parquet(path: &Path) -> Result<Table, TableError> {
+        let err = |message: String| TableError::Read {
+            path: path.to_path_buf(),
+            message,
+        };
+        let pl = |e: polars::error::PolarsError| err(e.to_string());
+        let file = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
+        let df = ParquetReader::new(file).finish().map_err(pl)?;
+        let mut t = Table::default();
+        for c in df.columns() {
+            let name = c.name().to_string();
+            let dtype = c.dtype();
+            if dtype.is_primitive_numeric() || matches!(dtype, DataType::Boolean) {
+                let f = c.cast(&DataType::Float64).map_err(pl)?;
+                let v = f
+                    .f64()
+                    .map_err(pl)?
+                    .iter()
+                    .map(|x| x.unwrap_or(f64::NAN))
+                    .collect();
+                t.push(name, Column::F64(v));
+            } else {
+                let s = c.cast(&DataType::String).map_err(pl)?;
+                let v = s
+                    .str()
+                    .map_err(pl)?
+                    .iter()
+                    .map(|x| x.unwrap_or("").to_string())
+                    .collect();
+                t.push(name, Column::Str(v));
+            }
+        }
+        Ok(t)
     }
 
     /// Writes the table to `path`: `.csv` or `.parquet` (zstd-compressed), atomically.
@@ -144,6 +266,7 @@ impl Table {
                         Column::F64(v) => v[row].to_string(),
                         Column::U64(v) => v[row].to_string(),
                         Column::I64(v) => v[row].to_string(),
+                        Column::OptI64(v) => v[row].map_or(String::new(), |x| x.to_string()),
                         Column::Str(v) => v[row].clone(),
                     });
                 }
@@ -174,6 +297,7 @@ impl Table {
                 ),
                 Column::U64(v) => PlColumn::new(name.as_str().into(), v.as_slice()),
                 Column::I64(v) => PlColumn::new(name.as_str().into(), v.as_slice()),
+                Column::OptI64(v) => PlColumn::new(name.as_str().into(), v.as_slice()),
                 Column::Str(v) => PlColumn::new(
                     name.as_str().into(),
                     v.iter().map(String::as_str).collect::<Vec<&str>>(),

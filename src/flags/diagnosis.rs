@@ -1,0 +1,346 @@
+//! The diagnosis: which gear, which indicators moved and by how much, and what the pattern is
+//! consistent with, in plain words.
+//!
+//! The rules work on the *typical* deviation of each monitored feature over a channel's
+//! windows (its median `z`) and were set on labelled logs of `gearcm generate` (the detection
+//! study, `gearcm study detection`, reports how well they tell the classes apart):
+//!
+//! * **Local tooth fault** (crack, spall, broken tooth): a local fault adds a once-per-revolution
+//!   event to the synchronous average of its gear, so the TSA difference-signal kurtosis `FM4`,
+//!   `NA4` and `M6A` of that shaft rise (Zakrajsek, Townsend and Decker 1993). The faulty gear
+//!   is the shaft whose TSA metrics and sidebands (spaced at its shaft frequency around the mesh
+//!   harmonics) rose most.
+//! * **Broken tooth** against crack or spall: losing tooth height takes load off the tooth for
+//!   its whole mesh, amplitude-modulating the mesh at the shaft frequency, so the envelope line
+//!   at the shaft frequency (`envelope_amplitude_o1`) rises to the danger level, which cracks
+//!   and spalls of the labelled sets never reach.
+//! * **Modification deviation** (shift or relief differing from design): the tooth-mesh
+//!   excitation changes on every tooth alike, so the mesh harmonics, RMS, crest factor or FM0
+//!   move, and the non-mesh (difference) energy relative to the regular signal changes far more
+//!   than FM4: `energy_ratio` deviates by more than [`MODIFICATION_RATIO`] times the largest
+//!   local-fault deviation, or the local indicators stay below the alert level.
+//!
+//! Confidence figures are not given: the study reports the confusion table of these rules.
+
+use super::compare::{ChannelVerdict, FeatureDeviation, LogVerdict};
+use super::{CompareOptions, Level};
+use crate::baseline::Baseline;
+
+/// Energy-ratio deviation over the largest local-fault deviation above which a pattern is read
+/// as a modification deviation: 18 to 40 for the relief and shift deviations of the labelled
+/// sets, 0.3 to 4.2 for cracks, spalls and broken teeth.
+pub const MODIFICATION_RATIO: f64 = 8.0;
+
+/// What a pattern is consistent with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Finding {
+    /// Within the baseline.
+    #[default]
+    Healthy,
+    /// A local tooth fault whose kind the indicators do not separate further (crack or spall).
+    CrackOrSpall,
+    /// A broken tooth.
+    BrokenTooth,
+    /// Shift or relief differ from design.
+    ModificationDeviation,
+    /// A deviation matching none of the patterns.
+    Unclassified,
+    /// The log could not be judged.
+    Unanalysed,
+}
+
+impl Finding {
+    /// Short name used in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Finding::Healthy => "healthy",
+            Finding::CrackOrSpall => "local_fault",
+            Finding::BrokenTooth => "broken_tooth",
+            Finding::ModificationDeviation => "modification_deviation",
+            Finding::Unclassified => "unclassified_deviation",
+            Finding::Unanalysed => "unanalysed",
+        }
+    }
+}
+
+/// A diagnosis: the finding, the gear it concerns, a verdict sentence and evidence.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct Diagnosis {
+    /// The pattern found.
+    pub finding: Finding,
+    /// `pinion` or `gear` for a local fault.
+    pub gear: Option<&'static str>,
+    /// The verdict in one paragraph.
+    pub text: String,
+    /// Evidence sentences.
+    pub evidence: Vec<String>,
+}
+
+impl Diagnosis {
+    /// The diagnosis of a log that could not be judged.
+    pub fn unanalysed(reason: &str) -> Self {
+        Diagnosis {
+            finding: Finding::Unanalysed,
+            gear: None,
+            text: format!(
+                "Not analysed: {reason}. The log is flagged (alert) because it could not be judged."
+            ),
+            evidence: vec![reason.to_string()],
+        }
+    }
+}
+
+fn z_of(typical: &[FeatureDeviation], name: &str) -> f64 {
+    typical
+        .iter()
+        .find(|d| d.name == name)
+        .and_then(|d| d.z)
+        .unwrap_or(f64::NAN)
+}
+
+fn max_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
+    names
+        .iter()
+        .map(|n| z_of(typical, n))
+        .filter(|z| z.is_finite())
+        .fold(f64::NAN, f64::max)
+}
+
+fn max_abs_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
+    names
+        .iter()
+        .map(|n| z_of(typical, n).abs())
+        .filter(|z| z.is_finite())
+        .fold(f64::NAN, f64::max)
+}
+
+fn pos(x: f64) -> f64 {
+    if x.is_finite() { x.max(0.0) } else { 0.0 }
+}
+
+/// Number in a sentence: 3 significant digits.
+pub fn num(x: f64) -> String {
+    if !x.is_finite() {
+        return "n/a".into();
+    }
+    let a = x.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{x:.2e}")
+    } else {
+        let digits = if a == 0.0 {
+            2
+        } else {
+            (2 - a.log10().floor() as i32).max(0) as usize
+        };
+        format!("{x:.digits$}")
+    }
+}
+
+fn sentence(d: &FeatureDeviation) -> String {
+    let z = d.z.unwrap_or(f64::NAN);
+    let verb = if z >= 0.0 { "rose" } else { "fell" };
+    format!(
+        "{} {verb} to {} against a baseline median of {} (z = {:+.1})",
+        d.name,
+        d.value.map_or("n/a".into(), num),
+        num(d.median),
+        z
+    )
+}
+
+const LOCAL_PINION: &[&str] = &["fm4", "na4", "na4_star", "m6a"];
+const LOCAL_GEAR: &[&str] = &["fm4_gear", "na4_gear", "na4_star_gear", "m6a_gear"];
+const SIDEBANDS_PINION: &[&str] = &["ser_h1", "ser_h2", "ser_h3"];
+const SIDEBANDS_GEAR: &[&str] = &["ser_gear_h1", "ser_gear_h2", "ser_gear_h3"];
+const MESH: &[&str] = &[
+    "mesh_amplitude_h1",
+    "mesh_amplitude_h2",
+    "mesh_amplitude_h3",
+    "rms",
+    "crest_factor",
+    "fm0",
+];
+
+/// The diagnosis of one channel.
+pub fn diagnose_channel(
+    c: &ChannelVerdict,
+    baseline: &Baseline,
+    options: &CompareOptions,
+) -> Diagnosis {
+    let alert = options.thresholds.alert;
+    let danger = options.thresholds.danger;
+    let kind = baseline.kind.name();
+    if !c.analysed {
+        return Diagnosis::unanalysed(&format!("channel `{}`: {}", c.channel, c.notes.join("; ")));
+    }
+    let t = &c.typical;
+    let mut ranked: Vec<&FeatureDeviation> = t.iter().filter(|d| d.z.is_some()).collect();
+    ranked.sort_by(|a, b| {
+        b.z.unwrap_or(0.0)
+            .abs()
+            .total_cmp(&a.z.unwrap_or(0.0).abs())
+    });
+    let mut evidence: Vec<String> = ranked
+        .iter()
+        .take(4)
+        .filter(|d| d.z.is_some_and(|z| z.abs() >= alert) || c.status == Level::Ok)
+        .map(|d| sentence(d))
+        .collect();
+    evidence.extend(c.notes.iter().cloned());
+    if c.status == Level::Ok {
+        let top = ranked.first().map_or("no indicator".into(), |d| {
+            format!("largest: {}", sentence(d))
+        });
+        return Diagnosis {
+            finding: Finding::Healthy,
+            gear: None,
+            text: format!(
+                "Channel `{}` is within the {kind} baseline: no indicator stays beyond |z| = {} in {} of {} windows ({top}).",
+                c.channel, alert, c.persistence.k, c.persistence.n
+            ),
+            evidence,
+        };
+    }
+    let local_p = pos(max_of(t, LOCAL_PINION));
+    let local_g = pos(max_of(t, LOCAL_GEAR));
+    let side_p = pos(max_of(t, SIDEBANDS_PINION));
+    let side_g = pos(max_of(t, SIDEBANDS_GEAR));
+    let local = local_p.max(local_g);
+    let er = pos(max_of(t, &["energy_ratio", "energy_ratio_gear"]));
+    let env = pos(max_of(
+        t,
+        &["envelope_amplitude_o1", "envelope_amplitude_gear_o1"],
+    ));
+    let mesh = max_abs_of(t, MESH);
+    let level = c.status.name();
+
+    if local >= alert && er < MODIFICATION_RATIO * local {
+        let pinion = local_p + side_p >= local_g + side_g;
+        let (gear, side, local_names, sb_names) = if pinion {
+            ("pinion", side_p, LOCAL_PINION, SIDEBANDS_PINION)
+        } else {
+            ("gear", side_g, LOCAL_GEAR, SIDEBANDS_GEAR)
+        };
+        let (gz, oz) = if pinion {
+            (local_p, local_g)
+        } else {
+            (local_g, local_p)
+        };
+        let other = if pinion { "gear" } else { "pinion" };
+        evidence.insert(
+            0,
+            format!(
+                "the synchronous average of the {gear} shaft carries a once-per-revolution event: its local-fault indicators ({}) reach z = {gz:+.1}, the {other}'s {oz:+.1}",
+                local_names.join(", ")
+            ),
+        );
+        if side >= alert {
+            evidence.insert(
+                1,
+                format!(
+                    "sidebands spaced at the {gear} shaft frequency around the mesh harmonics grew ({} up to z = {side:+.1})",
+                    sb_names.join(", ")
+                ),
+            );
+        }
+        let (finding, what) = if env >= danger {
+            (
+                Finding::BrokenTooth,
+                format!(
+                    "a broken tooth on the {gear}: the envelope line at the shaft frequency rose to z = {env:+.1} (cracks and spalls stay below {danger})"
+                ),
+            )
+        } else {
+            (
+                Finding::CrackOrSpall,
+                format!(
+                    "a local tooth fault on the {gear}, a root crack or a spall (these indicators do not tell the two apart); the envelope line at the shaft frequency (z = {env:+.1}) is below the broken-tooth level"
+                ),
+            )
+        };
+        return Diagnosis {
+            finding,
+            gear: Some(gear),
+            text: format!(
+                "Channel `{}`: {level} (score {}) against the {kind} baseline. The pattern is consistent with {what}.",
+                c.channel,
+                num(c.score)
+            ),
+            evidence,
+        };
+    }
+    if er >= MODIFICATION_RATIO * local.max(1.0) || (mesh >= alert && local < alert) {
+        evidence.insert(
+            0,
+            format!(
+                "the mesh excitation changed on every tooth alike: mesh harmonics, RMS, crest factor or FM0 deviate up to |z| = {}, the energy ratio by z = {er:+.1}, while the local-fault indicators reach only z = {local:+.1}",
+                num(mesh)
+            ),
+        );
+        return Diagnosis {
+            finding: Finding::ModificationDeviation,
+            gear: None,
+            text: format!(
+                "Channel `{}`: {level} (score {}) against the {kind} baseline. The mesh harmonics changed without a once-per-revolution event: consistent with a tooth modification that differs from design (profile shift or tip relief), not with a local fault.",
+                c.channel,
+                num(c.score)
+            ),
+            evidence,
+        };
+    }
+    Diagnosis {
+        finding: Finding::Unclassified,
+        gear: None,
+        text: format!(
+            "Channel `{}`: {level} (score {}) against the {kind} baseline, in a pattern that matches neither a local tooth fault nor a modification deviation.",
+            c.channel,
+            num(c.score)
+        ),
+        evidence,
+    }
+}
+
+/// The diagnosis of a log: that of its highest-scoring analysed channel, noting how many of the
+/// other flagged channels agree.
+pub fn diagnose_log(log: &LogVerdict) -> Diagnosis {
+    let analysed: Vec<&ChannelVerdict> = log.channels.iter().filter(|c| c.analysed).collect();
+    let Some(worst) = analysed.iter().max_by(|a, b| {
+        (a.status, a.score)
+            .partial_cmp(&(b.status, b.score))
+            .unwrap()
+    }) else {
+        let reasons: Vec<String> = log
+            .channels
+            .iter()
+            .map(|c| format!("channel `{}`: {}", c.channel, c.notes.join("; ")))
+            .collect();
+        let reason = if reasons.is_empty() {
+            "no channel".to_string()
+        } else {
+            reasons.join("; ")
+        };
+        return Diagnosis::unanalysed(&reason);
+    };
+    let mut d = worst.diagnosis.clone();
+    let flagged: Vec<&&ChannelVerdict> = analysed
+        .iter()
+        .filter(|c| c.status != Level::Ok && c.channel != worst.channel)
+        .collect();
+    if !flagged.is_empty() {
+        let agree = flagged
+            .iter()
+            .filter(|c| c.diagnosis.finding == d.finding)
+            .count();
+        d.text.push_str(&format!(
+            " {agree} of the {} other flagged channel(s) show the same pattern.",
+            flagged.len()
+        ));
+    }
+    let unanalysed = log.channels.len() - analysed.len();
+    if unanalysed > 0 {
+        d.text
+            .push_str(&format!(" {unanalysed} channel(s) could not be analysed."));
+    }
+    d
+}
