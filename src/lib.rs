@@ -16,6 +16,7 @@ pub mod dynamics;
 pub mod features;
 pub mod flags;
 pub mod geometry;
+pub mod report;
 pub mod signal;
 pub mod spectrum;
 pub mod stiffness;

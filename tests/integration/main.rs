@@ -9,6 +9,8 @@ mod features_cli;
 mod features_crack;
 mod geometry;
 mod mcap_io;
+mod report;
+mod report_browser;
 mod signal;
 mod simulate;
 mod stiffness;
