@@ -137,7 +137,7 @@ pub fn sample_report() -> ReportData {
             trend: Trend {
                 window_start_s: windows,
                 series: vec![Series {
-                    name: "fm4".into(),
+                    name: HOSTILE.into(),
                     values: (0..10)
                         .map(|i| match i {
                             3 => Some(f64::NAN),
@@ -170,6 +170,14 @@ pub fn sample_report() -> ReportData {
                     baseline_sigma: Some(0.5),
                     z: Some(12.2),
                     level: "danger".into(),
+                },
+                FeatureDeviation {
+                    name: HOSTILE.into(),
+                    value: Some(4.5),
+                    baseline_median: Some(1.0),
+                    baseline_sigma: Some(0.5),
+                    z: Some(7.0),
+                    level: "alert".into(),
                 },
                 FeatureDeviation {
                     name: "nan_feature".into(),
@@ -409,8 +417,11 @@ fn report_has_the_header_summary_and_one_section_per_log() {
 #[test]
 fn user_strings_are_escaped() {
     let html = render_html(&sample_report());
-    // HOSTILE sits in the second log's evidence; escaped by the character references above.
-    assert!(html.contains("&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &#39;q&#39;"));
+    // HOSTILE sits three times in the second log: an evidence sentence, a feature name (table
+    // cell) and a trend series name (SVG legend text). Each comes out as the character
+    // references of escape_replaces_the_five_html_special_characters.
+    let escaped = "&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &#39;q&#39;";
+    assert_eq!(html.matches(escaped).count(), 3);
     assert!(!html.contains(HOSTILE));
     assert!(!html.contains("<script"));
 }
@@ -545,6 +556,7 @@ fn non_finite_values_show_as_na_and_never_as_nan() {
     assert!(html[..row_at].ends_with("<tr class=\"level-na\">"));
     // The danger feature row is coloured as danger.
     assert!(html.contains("<tr class=\"level-danger\"><td>fm4</td>"));
+    assert!(html.contains("<tr class=\"level-alert\"><td>&lt;script&gt;"));
 }
 
 #[test]
@@ -568,4 +580,33 @@ fn report_data_round_trips_through_json_with_snake_case_kinds() {
     assert!(json.contains("\"kind\":\"mesh\"") && json.contains("\"kind\":\"sideband\""));
     let back: ReportData = serde_json::from_str(&json).unwrap();
     assert_eq!(back, data);
+}
+
+#[test]
+fn long_tsa_is_decimated_keeping_both_extremes() {
+    // 10^5 samples of zero with one +1 at sample 30 000 and one -1 at sample 70 000: a
+    // decimation to at most two points (lowest, highest) per column must keep all three
+    // values, where keeping one point per column (or every k-th sample) would lose a spike.
+    let mut data = sample_report();
+    let mut samples = vec![0.0; 100_000];
+    samples[30_000] = 1.0;
+    samples[70_000] = -1.0;
+    data.logs[0].channels[0].tsa[0].samples = samples;
+    let html = render_html(&data);
+    let svgs = svg_elements(&html);
+    let tsa = plots(&svgs, "plot-tsa")[0];
+    let path = attribute(tsa, "<path class=\"tsa\"", "d");
+    let ys: Vec<f64> = path
+        .split(['M', 'L'])
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| p.split_whitespace().nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!(ys.len() <= MAX_PLOT_POINTS, "{} vertices", ys.len());
+    let mut distinct = ys.clone();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup();
+    assert_eq!(distinct.len(), 3, "vertex heights {distinct:?}");
+    // SVG y grows downwards: +1 is the smallest y, 0 the middle, -1 the largest.
+    let zero_y = ys[0];
+    assert!(distinct[0] < zero_y && zero_y < distinct[2]);
 }

@@ -232,6 +232,16 @@ fn report_renders_in_headless_chromium_without_console_errors() {
     assert!(dom.contains("class=\"not-analysed\""));
     assert!(
         !dom.contains("<script"),
-        "the escaped evidence must not become a script"
+        "the escaped strings must not become a script"
+    );
+    // The hostile string reached the DOM three times as text (report.rs places it in an
+    // evidence item, a feature cell and a legend): the HTML serialisation of a text node
+    // (HTML Living Standard, "escaping a string", attribute mode off) writes & < > as
+    // references and leaves the quotes alone.
+    let as_text = "&lt;script&gt;alert(\"x\")&lt;/script&gt; &amp; 'q'";
+    assert_eq!(
+        dom.matches(as_text).count(),
+        3,
+        "hostile string as text in the DOM"
     );
 }
