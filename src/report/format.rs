@@ -38,7 +38,7 @@ pub fn format_number(value: f64) -> String {
         return "0".to_string();
     }
     let rounded = round_significant(value, 3);
-    let exponent = rounded.abs().log10().floor() as i32;
+    let exponent = decimal_exponent(rounded);
     if (-2..4).contains(&exponent) {
         let decimals = (2 - exponent).max(0) as usize;
         trim_zeros(format!("{value:.decimals$}"))
@@ -50,9 +50,22 @@ pub fn format_number(value: f64) -> String {
     }
 }
 
+/// `floor(log10 |value|)` for a finite non-zero value, corrected by one where `log10` of an
+/// exact power of ten lands a rounding error on the wrong side of the integer.
+fn decimal_exponent(value: f64) -> i32 {
+    let magnitude = value.abs();
+    let mut exponent = magnitude.log10().floor() as i32;
+    if magnitude >= 10f64.powi(exponent + 1) {
+        exponent += 1;
+    } else if magnitude < 10f64.powi(exponent) {
+        exponent -= 1;
+    }
+    exponent
+}
+
 /// `value` rounded to `digits` significant decimal digits (finite, non-zero input).
 fn round_significant(value: f64, digits: i32) -> f64 {
-    let exponent = value.abs().log10().floor() as i32;
+    let exponent = decimal_exponent(value);
     let scale = 10f64.powi(digits - 1 - exponent);
     let rounded = (value * scale).round() / scale;
     if rounded.is_finite() { rounded } else { value }

@@ -103,7 +103,9 @@ pub(crate) fn page(data: &ReportData) -> String {
         s,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <meta name=\"generator\" content=\"{}\">\n\
          <title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n",
+        escape(&data.generated_by),
         escape(&data.title)
     );
     header(&mut s, data);
@@ -187,10 +189,10 @@ fn summary(s: &mut String, data: &ReportData) {
 fn log_section(s: &mut String, data: &ReportData, index: usize, log: &LogReport) {
     out!(
         s,
-        "<section class=\"log status-{}\" id=\"log-{}\">\n<h2>{} {}</h2>\n\
+        "<section class=\"log\" id=\"log-{}\" data-status=\"{}\">\n<h2>{} {}</h2>\n\
          <p>Score {}</p>\n",
-        status_class(&log.status),
         index + 1,
+        status_class(&log.status),
         escape(&log.file),
         badge(&log.status),
         format_number(log.score),

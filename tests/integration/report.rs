@@ -382,7 +382,7 @@ fn report_has_the_header_summary_and_one_section_per_log() {
     }
     assert_eq!(html.matches("id=\"summary\"").count(), 1);
     let summary_at = html.find("id=\"summary\"").unwrap();
-    let first_log_at = html.find("<section class=\"log").unwrap();
+    let first_log_at = html.find("<section class=\"log\"").unwrap();
     assert!(summary_at < first_log_at, "summary comes before the logs");
     // Three logs in the input: three summary rows and three log sections, with the badges of
     // their statuses (ok, danger, alert), in input order.
@@ -392,8 +392,12 @@ fn report_has_the_header_summary_and_one_section_per_log() {
     let danger = summary.find("badge-danger").unwrap();
     let alert = summary.find("badge-alert").unwrap();
     assert!(ok < danger && danger < alert);
-    assert_eq!(html.matches("<section class=\"log").count(), 3);
-    for id in ["id=\"log-1\"", "id=\"log-2\"", "id=\"log-3\""] {
+    assert_eq!(html.matches("<section class=\"log\"").count(), 3);
+    for id in [
+        "id=\"log-1\" data-status=\"ok\"",
+        "id=\"log-2\" data-status=\"danger\"",
+        "id=\"log-3\" data-status=\"alert\"",
+    ] {
         assert!(html.contains(id), "missing {id}");
     }
     // The summary shows the first sentence of a diagnosis only.

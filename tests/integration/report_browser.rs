@@ -218,7 +218,7 @@ fn report_renders_in_headless_chromium_without_console_errors() {
     let dom = run.stdout;
     assert_eq!(dom.matches("id=\"summary\"").count(), 1, "summary section");
     assert_eq!(
-        dom.matches("<section class=\"log").count(),
+        dom.matches("<section class=\"log\"").count(),
         3,
         "log sections"
     );
