@@ -18,6 +18,28 @@
 //! 10^5-bin spectrum costs about 30 kB of SVG.
 //!
 //! The module depends on no other stage: the caller fills the structs.
+//!
+//! ```
+//! use gearcm::report::{BaselineInfo, ReportData, ThresholdInfo, format_number, render_html};
+//! let data = ReportData {
+//!     title: "Line 3 <gearbox>".into(),
+//!     generated_by: format!("gearcm {}", gearcm::VERSION),
+//!     generated_note: "seed 7".into(),
+//!     baseline: BaselineInfo {
+//!         kind: "data-driven".into(),
+//!         source: "baseline.json".into(),
+//!         gear: "spur 23/47".into(),
+//!         windows: 120,
+//!         schema_version: 1,
+//!     },
+//!     thresholds: ThresholdInfo { alert: 4.0, danger: 8.0, persistence_k: 3, persistence_n: 5 },
+//!     logs: vec![],
+//! };
+//! let html = render_html(&data);
+//! assert!(html.contains("<h1>Line 3 &lt;gearbox&gt;</h1>") && html.contains("id=\"summary\""));
+//! assert_eq!(format_number(12345.0), "12.3e3");
+//! assert_eq!(format_number(f64::NAN), "n/a");
+//! ```
 
 mod format;
 mod html;
