@@ -376,6 +376,8 @@ pub struct Extractor {
     pulses: Vec<f64>,
     tsa_buf: Vec<f64>,
     rev_buf: Vec<f64>,
+    /// The last window's TSA of the pinion shaft (or detected line) and of the gear shaft.
+    last_tsa: [Vec<f64>; 2],
 }
 
 impl std::fmt::Debug for Extractor {
@@ -471,6 +473,7 @@ impl Extractor {
             pulses: Vec::new(),
             tsa_buf: Vec::new(),
             rev_buf: Vec::new(),
+            last_tsa: [Vec::new(), Vec::new()],
         })
     }
 
@@ -483,6 +486,13 @@ impl Extractor {
     /// The settings.
     pub fn config(&self) -> &ExtractorConfig {
         &self.config
+    }
+
+    /// The time-synchronous average (one revolution, equally spaced in angle) of the last
+    /// window: of the pinion shaft (or detected line) when `gear_shaft` is false, else of the
+    /// gear shaft; empty when it could not be formed.
+    pub fn last_tsa(&self, gear_shaft: bool) -> &[f64] {
+        &self.last_tsa[usize::from(gear_shaft)]
     }
 
     /// The Welch spectrum of the last window (empty before the first).
@@ -650,7 +660,10 @@ impl Extractor {
         } else {
             None
         };
+        self.last_tsa[0].clear();
+        self.last_tsa[1].clear();
         if let Some((k, m)) = self.shaft_tsa(window, f_p, mesh_p, None) {
+            self.last_tsa[0].extend_from_slice(&self.tsa_buf);
             f.tsa_revolutions = k as u64;
             f.tsa_points_per_rev = m.points_per_rev as u64;
             f.tsa_rms = fin(m.tsa_rms);
@@ -687,6 +700,7 @@ impl Extractor {
         {
             let ratio = zg as f64 / zp as f64;
             if let Some((k, m)) = self.shaft_tsa(window, f_g, Some(zg as usize), Some(ratio)) {
+                self.last_tsa[1].extend_from_slice(&self.tsa_buf);
                 f.tsa_revolutions_gear = k as u64;
                 f.tsa_points_per_rev_gear = m.points_per_rev as u64;
                 f.tsa_rms_gear = fin(m.tsa_rms);
