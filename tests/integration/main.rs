@@ -2,6 +2,7 @@
 
 mod baseline_flags;
 mod cli;
+mod dashboards;
 mod dynamics;
 mod dynamics_study;
 mod features;

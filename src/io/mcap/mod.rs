@@ -35,6 +35,7 @@
 //! reader holds one decompressed chunk (about 1 MiB; its CRC is checked before any of its
 //! messages is used) and one message at a time, never the whole file.
 
+pub mod analysis;
 mod reader;
 pub mod schema;
 mod writer;
@@ -44,6 +45,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+pub use analysis::{AnalysisError, AnalysisSummary, AnalysisWriter};
 pub use reader::{Block, Blocks, ChannelInfo, LogReader};
 pub use schema::{SCHEMA_NAME, VibrationBlock};
 pub use writer::{ChannelHandle, ChannelSummary, LogSummary, LogWriter, LogWriterOptions};
