@@ -86,8 +86,7 @@ fn write_sample_log(path: &Path, channels: &[&str]) -> analysis::AnalysisSummary
                 .unwrap();
         }
         let frequency_hz: Vec<f64> = (0..9).map(|k| k as f64 * 12.5).collect();
-        let mut amplitude: Vec<f64> = (0..9).map(|k| 1.0 / (k as f64 + 1.0)).collect();
-        amplitude[8] = f64::NAN;
+        let amplitude: Vec<f64> = (0..9).map(|k| 1.0 / (k as f64 + 1.0)).collect();
         writer
             .write_spectrum(channel, 1.0, &frequency_hz, &amplitude, "m/s^2")
             .unwrap();
@@ -159,11 +158,26 @@ fn strings<'a>(value: &'a Value, key: Option<&'a str>, out: &mut Vec<(Option<&'a
     }
 }
 
+/// Whether `text` is an `id` of the viewers' message-path grammar (`id -> [a-zA-Z0-9_-]:+`,
+/// Lichtblick packages/message-path/src/grammar.ne, from Foxglove Studio's).
+fn is_grammar_id(text: &str) -> bool {
+    !text.is_empty()
+        && text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
 /// A message path `/topic.field[:]` split into the topic and its field segments
-/// (`("field", true)` for a segment with an array slice). Topics hold no `.`.
+/// (`("field", true)` for a segment with an array slice), checked against the subset of the
+/// message-path grammar gearcm uses: a topic of `/id` parts, then `.id` names, each optionally
+/// followed by the whole-array slice `[:]`.
 fn parse_path(path: &str) -> (String, Vec<(String, bool)>) {
     let mut parts = path.split('.');
     let topic = parts.next().unwrap().to_string();
+    assert!(
+        topic.starts_with('/') && topic[1..].split('/').all(is_grammar_id),
+        "topic of {path} is not `/id/id...`"
+    );
     let fields = parts
         .map(|segment| match segment.find('[') {
             Some(at) => {
@@ -176,7 +190,10 @@ fn parse_path(path: &str) -> (String, Vec<(String, bool)>) {
             }
             None => (segment.to_string(), false),
         })
-        .collect();
+        .collect::<Vec<(String, bool)>>();
+    for (name, _) in &fields {
+        assert!(is_grammar_id(name), "field `{name}` of {path} is not an id");
+    }
     (topic, fields)
 }
 
@@ -294,10 +311,22 @@ fn every_dashboard_path_names_a_topic_and_field_gearcm_writes() {
                     "{app:?}: {path} goes deeper than gearcm's flat messages"
                 );
                 for (name, sliced) in &fields {
-                    for (_, message) in &channel.messages {
-                        let value = message.get(name).unwrap_or_else(|| {
-                            panic!("{app:?}: {path}: no field `{name}` in {message}")
-                        });
+                    // The schema declares the field (the viewers build the path's datatype from
+                    // it) and the messages carry it (a window may leave a value out).
+                    assert!(
+                        channel.schema["properties"].get(name).is_some(),
+                        "{app:?}: {path}: `{name}` is not in the schema"
+                    );
+                    let values: Vec<&Value> = channel
+                        .messages
+                        .iter()
+                        .filter_map(|(_, m)| m.get(name))
+                        .collect();
+                    assert!(
+                        !values.is_empty(),
+                        "{app:?}: {path}: no message has `{name}`"
+                    );
+                    for value in values {
                         assert_eq!(value.is_array(), *sliced, "{app:?}: {path} vs {value}");
                     }
                 }
@@ -400,6 +429,54 @@ fn layouts_have_the_structure_both_viewers_load() {
     }
 }
 
+/// Whether the viewers' JSON Schema parser accepts `schema` as a message type: the rules of
+/// `parseJsonSchema` in `@foxglove/mcap-support` (Foxglove Studio and Lichtblick,
+/// packages/mcap-support/src/parseJsonSchema.ts): the root is `"type": "object"`; each property
+/// is a `oneOf` of numeric `const`s or has one `type` among boolean, string (no
+/// `contentEncoding` but base64), number, integer, object (recursively) and array, whose
+/// `items` have one `type` among boolean, string, number, integer and object. Anything else
+/// (a list of types, `null`) throws, and the viewer drops the channel.
+fn viewer_accepts(schema: &Value) -> Result<(), String> {
+    if schema["type"] != "object" {
+        return Err(format!("not an object: {schema}"));
+    }
+    let Some(properties) = schema["properties"].as_object() else {
+        return Err("no properties".into());
+    };
+    for (name, property) in properties {
+        if let Some(options) = property.get("oneOf") {
+            let numeric = options
+                .as_array()
+                .is_some_and(|o| o.iter().all(|alt| alt["const"].is_number()));
+            if !numeric {
+                return Err(format!("{name}: oneOf without numeric consts"));
+            }
+            continue;
+        }
+        match property["type"].as_str() {
+            Some("boolean" | "number" | "integer") => {}
+            Some("string") => {
+                if property
+                    .get("contentEncoding")
+                    .is_some_and(|e| e != "base64")
+                {
+                    return Err(format!("{name}: contentEncoding"));
+                }
+            }
+            Some("object") => viewer_accepts(property).map_err(|e| format!("{name}.{e}"))?,
+            Some("array") => match property["items"]["type"].as_str() {
+                Some("boolean" | "string" | "number" | "integer") => {}
+                Some("object") => {
+                    viewer_accepts(&property["items"]).map_err(|e| format!("{name}[].{e}"))?
+                }
+                _ => return Err(format!("{name}: array items {}", property["items"])),
+            },
+            _ => return Err(format!("{name}: type {}", property["type"])),
+        }
+    }
+    Ok(())
+}
+
 /// Whether `value` has the JSON Schema `type` (a name or a list of names).
 fn has_type(value: &Value, ty: &Value) -> bool {
     let one = |name: &str| match name {
@@ -434,7 +511,9 @@ fn messages_satisfy_their_json_schemas() {
         assert_eq!(channel.message_encoding, "json", "{topic}");
         assert_eq!(channel.schema_encoding, "jsonschema", "{topic}");
         let schema = &channel.schema;
-        assert_eq!(schema["type"], "object");
+        if let Err(reason) = viewer_accepts(schema) {
+            panic!("{topic}: the viewers would refuse the schema: {reason}");
+        }
         assert_eq!(schema["title"], channel.schema_name.as_str());
         let properties = schema["properties"].as_object().unwrap();
         for (_, message) in &channel.messages {
@@ -516,16 +595,15 @@ fn log_times_values_and_metadata_are_as_written() {
         assert_eq!(message["window_start_s"], w as f64 * WINDOW_S);
         assert_eq!(message["score"], 2.0 * w as f64);
         assert_eq!(message["level"], ["ok", "alert", "danger"][w]);
-        // The values the test passed: k + 0.25 w, the second feature None -> null.
+        // The values the test passed: k + 0.25 w; the second feature is None and left out.
         for (k, name) in names.iter().enumerate() {
-            let expected = if k == 1 {
-                Value::Null
+            if k == 1 {
+                assert!(message.get(name).is_none(), "{name}");
             } else {
-                Value::from(k as f64 + 0.25 * w as f64)
-            };
-            assert_eq!(message[name], expected, "{name}");
+                assert_eq!(message[name], k as f64 + 0.25 * w as f64, "{name}");
+            }
         }
-        assert_eq!(message.as_object().unwrap().len(), names.len() + 3);
+        assert_eq!(message.as_object().unwrap().len(), names.len() - 1 + 3);
     }
     let deviation = &written["/deviation/housing"];
     assert_eq!(deviation.messages[2].1["fm4"], 7.0); // 4 · 2 − 1
@@ -544,12 +622,12 @@ fn log_times_values_and_metadata_are_as_written() {
     }
     assert_eq!(flags.messages[1].1["message"], "window 1: alert");
 
-    // Spectrum: the arrays as given, NaN -> null.
+    // Spectrum: the arrays as given.
     let (time, spectrum) = &written["/spectrum/housing"].messages[0];
     assert_eq!(*time, START_NS + 1_000_000_000);
     assert_eq!(spectrum["frequency_hz"][3], 37.5);
     assert_eq!(spectrum["amplitude"][3], 0.25);
-    assert_eq!(spectrum["amplitude"][8], Value::Null);
+    assert_eq!(spectrum["amplitude"][8], 1.0 / 9.0);
     assert_eq!(spectrum["unit"], "m/s^2");
 
     // TSA: L points at 360° · j / L; pinion L = 8 -> 45° steps, gear L = 12 -> 30° steps.
@@ -647,10 +725,21 @@ fn writer_refuses_bad_input_and_a_dropped_writer_leaves_nothing() {
     let err = writer
         .write_spectrum("housing", 0.0, &[0.0, f64::NAN], &[1.0, 1.0], "m/s^2")
         .unwrap_err();
-    assert!(
-        matches!(err, AnalysisError::NonFiniteFrequency { .. }),
-        "{err}"
-    );
+    assert!(matches!(err, AnalysisError::NonFinite { .. }), "{err}");
+    let err = writer
+        .write_tsa("housing", Shaft::Pinion, 0.0, &[1.0, f64::NAN], "m/s^2")
+        .unwrap_err();
+    assert!(matches!(err, AnalysisError::NonFinite { .. }), "{err}");
+    // A non-finite score or feature value is left out, not refused.
+    writer
+        .write_features(
+            "housing",
+            0.5,
+            f64::NAN,
+            Level::Ok,
+            &[("rms", Some(f64::INFINITY))],
+        )
+        .unwrap();
     let err = writer
         .write_tsa("housing", Shaft::Gear, 0.0, &[1.0], " ")
         .unwrap_err();

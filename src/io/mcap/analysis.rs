@@ -9,8 +9,8 @@
 //! - `/features/<channel>` ([`features_topic`]), schema `gearcm.WindowFeatures`: one message per
 //!   window, `log_time` = window start, a flat object
 //!   `{"window_start_s": f64, "score": f64, "level": "ok|alert|danger", <feature>: f64 ...}`.
-//!   A feature that could not be computed is `null`. Plot paths look like
-//!   `/features/housing.rms`.
+//!   A feature (or score) that could not be computed is left out of the message. Plot paths look
+//!   like `/features/housing.rms`.
 //! - `/deviation/<channel>` ([`deviation_topic`]), schema `gearcm.WindowDeviations`: the same
 //!   shape with each feature's robust deviation `z = (x − median) / scale` from the baseline
 //!   (dimensionless), so a trend plot can draw the alert and danger levels as constant lines.
@@ -31,7 +31,12 @@
 //! - lz4-compressed chunks and a summary section, written under a temporary name and renamed
 //!   onto the final path by [`AnalysisWriter::finish`] ([`crate::io::atomic`]).
 //!
-//! Numbers that are not finite (NaN, ±∞) cannot be written in JSON and are written as `null`.
+//! The JSON Schemas use only what the viewers' schema parser (`parseJsonSchema` of
+//! `@foxglove/mcap-support`, the same in Lichtblick) accepts: each property has one `type`
+//! (`number`, `integer`, `string`, `object`, `array` with one item `type`) or a `oneOf` of
+//! numeric `const`s; a type list such as `["number", "null"]` would make the viewer refuse the
+//! whole channel. Hence no `null` is written: a window's missing value is left out, and
+//! non-finite values in spectra and waveforms are refused.
 //!
 //! # Dashboards
 //!
@@ -94,9 +99,14 @@ pub const KIND_METADATA_KEY: &str = "kind";
 /// Value of [`KIND_METADATA_KEY`] in an analysis log.
 pub const ANALYSIS_KIND: &str = "analysis";
 
-/// Fields every `/features/<channel>` and `/deviation/<channel>` message has besides its
-/// features; a feature may not take one of these names.
+/// Fields of every `/features/<channel>` and `/deviation/<channel>` message besides its
+/// features (`score` is left out where it is not finite); a feature may not take one of these
+/// names.
 pub const WINDOW_FIELDS: [&str; 3] = ["window_start_s", "score", "level"];
+
+/// Fields every `/features/<channel>` and `/deviation/<channel>` message has (the schema's
+/// `required`).
+pub const REQUIRED_WINDOW_FIELDS: [&str; 2] = ["window_start_s", "level"];
 
 /// Features the dashboards plot, all columns of the feature table
 /// ([`crate::features::WindowFeatures::COLUMN_NAMES`]).
@@ -249,15 +259,17 @@ pub enum AnalysisError {
         /// Length of the second array.
         second: usize,
     },
-    /// A frequency that is NaN or infinite (amplitudes may be NaN; frequencies may not).
+    /// A value of a spectrum or waveform that is NaN or infinite (JSON has no such number).
     #[error(
-        "frequency {index} on `{topic}` of `{path}` is {value}; the frequency axis must be finite"
+        "{what} value {index} on `{topic}` of `{path}` is {value}; only finite values can be logged (skip a spectrum or waveform that could not be computed)"
     )]
-    NonFiniteFrequency {
+    NonFinite {
         /// The file being written.
         path: PathBuf,
         /// The topic.
         topic: String,
+        /// The array (`frequency_hz`, `amplitude`).
+        what: &'static str,
         /// Index of the value.
         index: usize,
         /// The value.
@@ -407,7 +419,8 @@ impl AnalysisWriter {
     /// Writes one window of a channel's features to `/features/<channel>` at `log_time` = the
     /// window start: `window_start_s` (s, from the start of the analysed log), the window's
     /// `score` (the deviation score of `gearcm compare`, dimensionless), its flag `level` and
-    /// each `(feature name, value)`; `None` or a non-finite value is written as `null`.
+    /// each `(feature name, value)`. A `None` or non-finite value, and a non-finite score, are
+    /// left out of the message (the plot shows a gap).
     ///
     /// Every window of a channel must carry the same feature names (in any order): the first
     /// window fixes the channel's JSON Schema.
@@ -481,8 +494,8 @@ impl AnalysisWriter {
     }
 
     /// Writes a window's amplitude spectrum to `/spectrum/<channel>` at `time_s`: the
-    /// frequencies (Hz, finite), the amplitudes (in `unit`; NaN where the spectrum could not be
-    /// computed, written as `null`) and the unit.
+    /// frequencies (Hz), the amplitudes (in `unit`) and the unit. Every value must be finite
+    /// ([`AnalysisError::NonFinite`]): a spectrum that could not be computed is not logged.
     pub fn write_spectrum(
         &mut self,
         channel: &str,
@@ -502,14 +515,8 @@ impl AnalysisWriter {
                 second: amplitude.len(),
             });
         }
-        if let Some(index) = frequency_hz.iter().position(|f| !f.is_finite()) {
-            return Err(AnalysisError::NonFiniteFrequency {
-                path: self.path.clone(),
-                topic,
-                index,
-                value: frequency_hz[index],
-            });
-        }
+        self.check_finite(&topic, "frequency_hz", frequency_hz)?;
+        self.check_finite(&topic, "amplitude", amplitude)?;
         self.check_unit(&topic, unit)?;
         let log_time = self.log_time(&topic, time_s)?;
         let payload = json!({
@@ -529,7 +536,7 @@ impl AnalysisWriter {
     }
 
     /// Writes one revolution of a shaft's time-synchronous average to `/tsa/<channel>/<shaft>`
-    /// at `time_s`: `samples` (in `unit`, `L` of them, NaN written as `null`) at the angles
+    /// at `time_s`: `samples` (in `unit`, `L` of them, all finite) at the angles
     /// `θ_j = 360° · j / L` from the once-per-revolution pulse.
     pub fn write_tsa(
         &mut self,
@@ -550,6 +557,7 @@ impl AnalysisWriter {
                 second: 0,
             });
         }
+        self.check_finite(&topic, "amplitude", samples)?;
         self.check_unit(&topic, unit)?;
         let log_time = self.log_time(&topic, time_s)?;
         let points = samples.len() as f64;
@@ -648,11 +656,15 @@ impl AnalysisWriter {
         }
         let log_time = self.log_time(&topic, window_start_s)?;
         let mut object = Map::new();
-        object.insert("window_start_s".into(), number(window_start_s));
-        object.insert("score".into(), number(score));
+        object.insert("window_start_s".into(), Value::from(window_start_s));
+        if score.is_finite() {
+            object.insert("score".into(), Value::from(score));
+        }
         object.insert("level".into(), Value::from(level.name()));
         for &(name, value) in values {
-            object.insert(name.to_string(), value.map_or(Value::Null, number));
+            if let Some(value) = value.filter(|v| v.is_finite()) {
+                object.insert(name.to_string(), Value::from(value));
+            }
         }
         let payload = Value::Object(object);
         let title = schema_name;
@@ -682,6 +694,24 @@ impl AnalysisWriter {
                 path: self.path.clone(),
                 channel: channel.to_string(),
             })
+        }
+    }
+
+    fn check_finite(
+        &self,
+        topic: &str,
+        what: &'static str,
+        xs: &[f64],
+    ) -> Result<(), AnalysisError> {
+        match xs.iter().position(|x| !x.is_finite()) {
+            Some(index) => Err(AnalysisError::NonFinite {
+                path: self.path.clone(),
+                topic: topic.to_string(),
+                what,
+                index,
+                value: xs[index],
+            }),
+            None => Ok(()),
         }
     }
 
@@ -810,23 +840,14 @@ fn is_identifier(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
-/// A JSON number, or `null` for NaN and ±∞.
-fn number(x: f64) -> Value {
-    if x.is_finite() {
-        Value::from(x)
-    } else {
-        Value::Null
-    }
-}
-
-/// A JSON array of numbers, `null` for NaN and ±∞.
+/// A JSON array of (finite) numbers.
 fn numbers(xs: &[f64]) -> Value {
-    Value::Array(xs.iter().map(|&x| number(x)).collect())
+    Value::Array(xs.iter().map(|&x| Value::from(x)).collect())
 }
 
-/// JSON Schema of a number that may be `null`.
-fn nullable_number(description: &str) -> Value {
-    json!({ "type": ["number", "null"], "description": description })
+/// JSON Schema of a number.
+fn number_schema(description: &str) -> Value {
+    json!({ "type": "number", "description": description })
 }
 
 /// JSON Schema of `/features/<channel>` or `/deviation/<channel>` with the given features.
@@ -843,7 +864,7 @@ fn window_schema(title: &str, features: &[String]) -> Value {
     );
     properties.insert(
         "score".into(),
-        nullable_number("deviation score of the window (dimensionless)"),
+        number_schema("deviation score of the window (dimensionless)"),
     );
     properties.insert(
         "level".into(),
@@ -854,14 +875,14 @@ fn window_schema(title: &str, features: &[String]) -> Value {
         }),
     );
     for name in features {
-        properties.insert(name.clone(), nullable_number(what));
+        properties.insert(name.clone(), number_schema(what));
     }
     json!({
         "title": title,
         "description": "one analysis window of one channel",
         "type": "object",
         "properties": properties,
-        "required": WINDOW_FIELDS,
+        "required": REQUIRED_WINDOW_FIELDS,
     })
 }
 
@@ -916,7 +937,7 @@ fn spectrum_schema() -> Value {
             },
             "amplitude": {
                 "type": "array",
-                "items": { "type": ["number", "null"] },
+                "items": { "type": "number" },
                 "description": "amplitude of each bin (unit)",
             },
             "unit": { "type": "string", "description": "unit of the amplitudes" },
@@ -939,7 +960,7 @@ fn tsa_schema() -> Value {
             },
             "amplitude": {
                 "type": "array",
-                "items": { "type": ["number", "null"] },
+                "items": { "type": "number" },
                 "description": "averaged signal at each angle (unit)",
             },
             "unit": { "type": "string", "description": "unit of the amplitudes" },
