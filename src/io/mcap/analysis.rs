@@ -886,7 +886,9 @@ fn window_schema(title: &str, features: &[String]) -> Value {
     })
 }
 
-/// JSON Schema of `foxglove.Log` (its six required fields as the Foxglove SDK defines them).
+/// JSON Schema of `foxglove.Log`: the six required fields as the Foxglove SDK defines them,
+/// except that `level` is declared `"type": "integer"` (0..=5) instead of the SDK's `oneOf` of
+/// named constants, which older releases of the viewers' JSON Schema parser reject.
 fn log_schema() -> Value {
     json!({
         "title": LOG_SCHEMA_NAME,
@@ -903,16 +905,10 @@ fn log_schema() -> Value {
                 "description": "Timestamp of log message",
             },
             "level": {
-                "title": "foxglove.LogLevel",
-                "description": "Log level",
-                "oneOf": [
-                    { "title": "UNKNOWN", "const": 0 },
-                    { "title": "DEBUG", "const": 1 },
-                    { "title": "INFO", "const": 2 },
-                    { "title": "WARNING", "const": 3 },
-                    { "title": "ERROR", "const": 4 },
-                    { "title": "FATAL", "const": 5 },
-                ],
+                "type": "integer",
+                "minimum": 0,
+                "maximum": 5,
+                "description": "Log level (foxglove.LogLevel: 0 UNKNOWN, 1 DEBUG, 2 INFO, 3 WARNING, 4 ERROR, 5 FATAL)",
             },
             "message": { "type": "string", "description": "Log message" },
             "name": { "type": "string", "description": "Process or node name" },
