@@ -569,6 +569,27 @@ fn messages_satisfy_their_json_schemas() {
 }
 
 #[test]
+fn float_columns_are_the_numeric_feature_columns() {
+    // The test's own filter of `WindowFeatures::columns()` (float_feature_names) and the
+    // library's helper name the same columns, in the same order, with the row's values.
+    let row = WindowFeatures {
+        rms: Some(0.5),
+        fm4: Some(3.25),
+        ..Default::default()
+    };
+    let pairs = analysis::float_columns(&row);
+    let names: Vec<&str> = pairs.iter().map(|(name, _)| *name).collect();
+    assert_eq!(names, float_feature_names());
+    let value = |name: &str| pairs.iter().find(|(n, _)| *n == name).unwrap().1;
+    assert_eq!(value("rms"), Some(0.5));
+    assert_eq!(value("fm4"), Some(3.25));
+    assert_eq!(value("kurtosis"), None);
+    for name in DASHBOARD_FEATURES {
+        assert!(names.contains(&name), "{name} is not a numeric column");
+    }
+}
+
+#[test]
 fn log_times_values_and_metadata_are_as_written() {
     let dir = test_dir("values");
     let path = dir.join("analysis.mcap");

@@ -54,6 +54,7 @@ use serde_json::{Map, Value, json};
 use thiserror::Error;
 
 use super::{LogMetadata, METADATA_NAME, McapError, RESERVED_METADATA_KEYS, vibration_topic};
+use crate::features::{Column, WindowFeatures};
 use crate::flags::{Level, Thresholds};
 use crate::io::atomic::AtomicFile;
 
@@ -163,6 +164,20 @@ pub fn spectrum_topic(channel: &str) -> String {
 /// The TSA waveform topic of a channel and shaft: `/tsa/<channel>/<shaft>`.
 pub fn tsa_topic(channel: &str, shaft: Shaft) -> String {
     format!("{TSA_TOPIC_PREFIX}{channel}/{}", shaft.name())
+}
+
+/// The numeric columns of a feature-table row as `(name, value)` pairs, in the order of
+/// [`WindowFeatures::COLUMN_NAMES`], for [`AnalysisWriter::write_features`] (counts such as
+/// `samples_used` and text columns are left out).
+pub fn float_columns(features: &WindowFeatures) -> Vec<(&'static str, Option<f64>)> {
+    features
+        .columns()
+        .into_iter()
+        .filter_map(|(name, value)| match value {
+            Column::Float(value) => Some((name, value)),
+            Column::Count(_) | Column::Text(_) => None,
+        })
+        .collect()
 }
 
 /// Foxglove log level of a flag level: `ok` → 2 (INFO), `alert` → 3 (WARNING), `danger` → 4
