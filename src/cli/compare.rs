@@ -15,7 +15,9 @@ use crate::io::feature_table::{read_feature_table, table_to_set};
 use crate::io::table::{Column, Table};
 
 use super::baseline::{merge, read_baseline};
-use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
+use super::features::{
+    ChannelPlot, Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table,
+};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm compare`.
@@ -57,6 +59,9 @@ pub struct Args {
     /// How raw logs are read.
     #[command(flatten)]
     pub input: InputArgs,
+    /// Also write one analysis MCAP log per input into this folder (for the dashboards).
+    #[arg(long)]
+    pub mcap_dir: Option<PathBuf>,
 }
 
 /// `--fail-on` levels.
@@ -72,6 +77,8 @@ pub enum FailOn {
 pub(crate) struct Compared {
     pub verdicts: Vec<LogVerdict>,
     pub options: CompareOptions,
+    /// The last window of each raw-log channel (none for feature tables).
+    pub plots: Vec<ChannelPlot>,
 }
 
 /// Whether a `.csv` path is a feature table (header with file, channel and window_start_s)
@@ -143,6 +150,7 @@ pub(crate) fn compare_inputs(
         }
     }
     let mut files_with_rows: Vec<String> = Vec::new();
+    let mut plots = Vec::new();
     if !logs.is_empty() {
         let logs: Vec<PathBuf> = logs.into_iter().cloned().collect();
         if input.sample_rate_hz.is_none()
@@ -156,9 +164,11 @@ pub(crate) fn compare_inputs(
         let settings = super::features::settings(input, &logs)?;
         let Extracted {
             rows,
+            plots: p,
             failed: f,
             files,
         } = extract(&logs, &settings, quiet);
+        plots = p;
         for (p, e) in f {
             failed.push((p.display().to_string(), e));
         }
@@ -189,7 +199,11 @@ pub(crate) fn compare_inputs(
     for (file, reason) in failed {
         verdicts.push(unanalysed_log(&file, &reason));
     }
-    Ok(Compared { verdicts, options })
+    Ok(Compared {
+        verdicts,
+        options,
+        plots,
+    })
 }
 
 /// The JSON of one log's verdict.
@@ -296,9 +310,15 @@ pub(crate) fn exit_code(verdicts: &[LogVerdict], fail_on: Option<FailOn>) -> i32
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let baseline = read_baseline(&args.baseline)?;
     let options = options(args)?;
-    let Compared { verdicts, options } =
-        compare_inputs(&args.inputs, &args.input, &baseline, options, json_out)
-            .with_context(|| format!("comparing with {}", args.baseline.display()))?;
+    let compared = compare_inputs(&args.inputs, &args.input, &baseline, options, json_out)
+        .with_context(|| format!("comparing with {}", args.baseline.display()))?;
+    let analysis = match &args.mcap_dir {
+        Some(d) => super::report::write_analysis_logs(d, &compared)?,
+        None => Vec::new(),
+    };
+    let Compared {
+        verdicts, options, ..
+    } = compared;
     let written = flag_table(&verdicts, &options)
         .write(&args.out)
         .with_context(|| format!("writing the flag table {}", args.out.display()))?;
@@ -310,6 +330,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "baseline_kind": baseline.kind.name(),
             "out": written.display().to_string(),
             "exit_code": code,
+            "analysis_logs": analysis.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         }));
     } else {
         for v in &verdicts {

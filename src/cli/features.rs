@@ -102,7 +102,50 @@ pub(crate) struct Row {
 /// What one file gave.
 struct FileOutcome {
     rows: Vec<Row>,
+    plots: Vec<ChannelPlot>,
     summary: serde_json::Value,
+}
+
+/// The last window of a channel as the report draws it: its Welch amplitude spectrum, the
+/// TSA of each shaft and the frequencies to mark.
+#[derive(Debug, Clone)]
+pub(crate) struct ChannelPlot {
+    pub(crate) file: String,
+    pub(crate) channel: String,
+    pub(crate) unit: String,
+    pub(crate) window_start_s: f64,
+    pub(crate) frequency_step_hz: f64,
+    pub(crate) amplitude: Vec<f64>,
+    /// TSA of the pinion shaft (or detected line) and of the gear shaft (empty: none).
+    pub(crate) tsa: [Vec<f64>; 2],
+    pub(crate) shaft_hz: Option<f64>,
+    pub(crate) gear_shaft_hz: Option<f64>,
+    pub(crate) mesh_hz: Option<f64>,
+    pub(crate) teeth: Option<(u32, u32)>,
+}
+
+impl ChannelWindows {
+    /// The plot of the last full window, if there was one.
+    fn plot(&self, teeth: Option<(u32, u32)>) -> Option<ChannelPlot> {
+        let last = self.rows.last()?;
+        let spectrum = self.extractor.spectrum();
+        Some(ChannelPlot {
+            file: last.file.clone(),
+            channel: self.channel.clone(),
+            unit: self.unit.clone(),
+            window_start_s: last.window_start_s,
+            frequency_step_hz: spectrum.frequency_step_hz,
+            amplitude: spectrum.amplitude.clone(),
+            tsa: [
+                self.extractor.last_tsa(false).to_vec(),
+                self.extractor.last_tsa(true).to_vec(),
+            ],
+            shaft_hz: last.features.shaft_frequency_hz,
+            gear_shaft_hz: last.features.gear_shaft_frequency_hz,
+            mesh_hz: last.features.mesh_frequency_hz,
+            teeth,
+        })
+    }
 }
 
 /// Settings shared by every file.
@@ -158,6 +201,7 @@ pub(crate) fn settings(input: &InputArgs, logs: &[PathBuf]) -> CliResult<Setting
 /// the files that failed (with the reason).
 pub(crate) struct Extracted {
     pub(crate) rows: Vec<Row>,
+    pub(crate) plots: Vec<ChannelPlot>,
     pub(crate) files: Vec<serde_json::Value>,
     pub(crate) failed: Vec<(PathBuf, String)>,
 }
@@ -185,12 +229,14 @@ pub(crate) fn extract(logs: &[PathBuf], settings: &Settings, quiet: bool) -> Ext
         .collect();
     bar.finish_and_clear();
     let mut rows = Vec::new();
+    let mut plots = Vec::new();
     let mut files = Vec::new();
     let mut failed = Vec::new();
     for (path, outcome) in logs.iter().zip(outcomes) {
         match outcome {
             Ok(o) => {
                 rows.extend(o.rows);
+                plots.extend(o.plots);
                 files.push(o.summary);
             }
             Err(e) => {
@@ -208,6 +254,7 @@ pub(crate) fn extract(logs: &[PathBuf], settings: &Settings, quiet: bool) -> Ext
     });
     Extracted {
         rows,
+        plots,
         files,
         failed,
     }
@@ -220,6 +267,7 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         rows,
         files,
         failed,
+        ..
     } = extract(&args.logs, &settings, json_out);
     let failed: Vec<serde_json::Value> = failed
         .iter()
@@ -489,6 +537,11 @@ fn process_file(path: &Path, settings: &Settings) -> CliResult<FileOutcome> {
     }
 }
 
+/// The tooth counts of kinematics, when both are known.
+fn kin_teeth(kin: &Kinematics) -> Option<(u32, u32)> {
+    Some((kin.pinion_teeth()?, kin.gear_teeth()?))
+}
+
 /// The kinematics of a file and a word on where they came from.
 fn kinematics(
     settings: &Settings,
@@ -594,8 +647,16 @@ fn process_csv(path: &Path, settings: &Settings) -> CliResult<FileOutcome> {
         "none"
     };
     let summary = summary(&file, "csv", &channels, &kin, teeth_from, extra);
+    let plots = channels
+        .iter()
+        .filter_map(|c| c.plot(kin_teeth(&kin)))
+        .collect();
     let rows = channels.into_iter().flat_map(|c| c.rows).collect();
-    Ok(FileOutcome { rows, summary })
+    Ok(FileOutcome {
+        rows,
+        plots,
+        summary,
+    })
 }
 
 /// Rising-edge times (s) of a sampled once-per-revolution pulse train.
@@ -782,6 +843,14 @@ fn process_mcap(path: &Path, settings: &Settings) -> CliResult<FileOutcome> {
         "discontinuities": discontinuities,
     });
     let summary = summary(&file, "mcap", &channels, &kin, &teeth_from, extra);
+    let plots = channels
+        .iter()
+        .filter_map(|c| c.plot(kin_teeth(&kin)))
+        .collect();
     let rows = channels.into_iter().flat_map(|c| c.rows).collect();
-    Ok(FileOutcome { rows, summary })
+    Ok(FileOutcome {
+        rows,
+        plots,
+        summary,
+    })
 }

@@ -6,8 +6,11 @@
 
 mod baseline;
 mod compare;
+mod demo;
+mod detection;
 mod features;
 mod generate;
+mod report;
 mod simulate;
 mod stiffness;
 mod study;
@@ -29,7 +32,11 @@ gearcm stiffness --gear datasets/gears/spur-22-133-cracked.toml --revolution --j
 gearcm study shift --gear datasets/gears/spur-22-133.toml\n  \
 gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap\n  \
 gearcm generate --sweep datasets/sweeps/small.toml --out data/small\n  \
-gearcm features healthy.mcap --out features.parquet"
+gearcm features healthy.mcap --out features.parquet\n  \
+gearcm baseline features.parquet --out baseline.json\n  \
+gearcm compare run.mcap --baseline baseline.json --out flags.parquet --fail-on danger\n  \
+gearcm report run.mcap --baseline baseline.json --out report.html\n  \
+gearcm demo"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -58,6 +65,10 @@ enum Command {
     Baseline(baseline::Args),
     /// Logs or feature tables against a baseline: flags, status, score and diagnosis.
     Compare(compare::Args),
+    /// Self-contained HTML report of logs against a baseline.
+    Report(report::Args),
+    /// The whole pipeline on the bundled defaults: fleet, baseline, compare, report.
+    Demo(demo::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -80,6 +91,8 @@ pub fn main() -> i32 {
         Command::Features(args) => features::run(args, cli.json),
         Command::Baseline(args) => baseline::run(args, cli.json),
         Command::Compare(args) => compare::run(args, cli.json),
+        Command::Report(args) => report::run(args, cli.json),
+        Command::Demo(args) => demo::run(args, cli.json),
     };
     match result {
         Ok(code) => code,

@@ -15,7 +15,7 @@ use super::stiffness::DEFAULT_LINE_LOAD_N_PER_M;
 /// Arguments of `gearcm study`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso"
+    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --out /tmp/detection"
 )]
 pub struct Args {
     /// Which study.
@@ -27,6 +27,15 @@ pub struct Args {
     /// Positions per mesh period.
     #[arg(long, default_value_t = 1000)]
     pub positions: usize,
+    /// `detection`: the scenario of the as-designed pair.
+    #[arg(long, default_value = "datasets/scenarios/seed000-healthy.toml")]
+    pub scenario: PathBuf,
+    /// `detection`: folder for the generated logs.
+    #[arg(long, default_value = "gearcm-detection-study")]
+    pub out: PathBuf,
+    /// `detection`: factor on the number of test logs (1: 100 healthy, 40 deep cracks, ...).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
 }
 
 /// Available studies.
@@ -38,6 +47,8 @@ pub enum Study {
     Iso,
     /// Seed 000 Table 2: DTE statistics for pinion shift 0..0.5 at damping ratios 0.07..0.10.
     Dynamics,
+    /// Detection rates and the diagnosis confusion table on generated logs.
+    Detection,
 }
 
 /// One case of the study and seed 000's published values (mean x1e9 N/m, std x1e8 N/m).
@@ -159,6 +170,9 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     match args.study {
         Study::Iso => return iso_panel(args, json_out),
         Study::Dynamics => return dynamics_table(args, json_out),
+        Study::Detection => {
+            return super::detection::run(&args.scenario, &args.out, args.scale, json_out);
+        }
         Study::Shift => {}
     }
     let base = load_gear_file(&args.gear)?.spec;

@@ -218,7 +218,9 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
                         name: name.clone(),
                         value,
                         median: s.median,
-                        scale: options.thresholds.scale(s),
+                        scale: value.map_or(options.thresholds.scale(s), |v| {
+                            options.thresholds.scale_toward(v, s)
+                        }),
                         z,
                     });
                 }

@@ -13,7 +13,8 @@
 //! * **Broken tooth** against crack or spall: losing tooth height takes load off the tooth for
 //!   its whole mesh, amplitude-modulating the mesh at the shaft frequency, so the envelope line
 //!   at the shaft frequency (`envelope_amplitude_o1`) rises to the danger level, which cracks
-//!   and spalls of the labelled sets never reach.
+//!   and spalls of the labelled sets never reach. This is checked before the modification
+//!   rule: a broken tooth also raises the energy ratio far above FM4.
 //! * **Modification deviation** (shift or relief differing from design): the tooth-mesh
 //!   excitation changes on every tooth alike, so the mesh harmonics, RMS, crest factor or FM0
 //!   move, and the non-mesh (difference) energy relative to the regular signal changes far more
@@ -196,7 +197,7 @@ pub fn diagnose_channel(
             finding: Finding::Healthy,
             gear: None,
             text: format!(
-                "Channel `{}` is within the {kind} baseline: no indicator stays beyond |z| = {} in {} of {} windows ({top}).",
+                "Within the {kind} baseline. Channel `{}`: no indicator stays beyond |z| = {} in {} of {} windows ({top}).",
                 c.channel, alert, c.persistence.k, c.persistence.n
             ),
             evidence,
@@ -215,7 +216,7 @@ pub fn diagnose_channel(
     let mesh = max_abs_of(t, MESH);
     let level = c.status.name();
 
-    if local >= alert && er < MODIFICATION_RATIO * local {
+    if local >= alert && (er < MODIFICATION_RATIO * local || env >= danger) {
         let pinion = local_p + side_p >= local_g + side_g;
         let (gear, side, local_names, sb_names) = if pinion {
             ("pinion", side_p, LOCAL_PINION, SIDEBANDS_PINION)
@@ -263,7 +264,7 @@ pub fn diagnose_channel(
             finding,
             gear: Some(gear),
             text: format!(
-                "Channel `{}`: {level} (score {}) against the {kind} baseline. The pattern is consistent with {what}.",
+                "Consistent with {what}. Channel `{}`: {level}, score {} against the {kind} baseline.",
                 c.channel,
                 num(c.score)
             ),
@@ -282,7 +283,7 @@ pub fn diagnose_channel(
             finding: Finding::ModificationDeviation,
             gear: None,
             text: format!(
-                "Channel `{}`: {level} (score {}) against the {kind} baseline. The mesh harmonics changed without a once-per-revolution event: consistent with a tooth modification that differs from design (profile shift or tip relief), not with a local fault.",
+                "Consistent with a tooth modification that differs from design (profile shift or tip relief), not with a local fault: the mesh harmonics changed without a once-per-revolution event. Channel `{}`: {level}, score {} against the {kind} baseline.",
                 c.channel,
                 num(c.score)
             ),
@@ -293,7 +294,7 @@ pub fn diagnose_channel(
         finding: Finding::Unclassified,
         gear: None,
         text: format!(
-            "Channel `{}`: {level} (score {}) against the {kind} baseline, in a pattern that matches neither a local tooth fault nor a modification deviation.",
+            "A deviation that matches neither a local tooth fault nor a modification deviation. Channel `{}`: {level}, score {} against the {kind} baseline.",
             c.channel,
             num(c.score)
         ),

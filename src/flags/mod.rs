@@ -1,10 +1,11 @@
 //! Deviation flags: robust two-sided deviation of a feature from its baseline, two levels and
 //! a persistence rule.
 //!
-//! * Deviation `z = (x - median) / max(1.4826 MAD, floor)`, two-sided (a drop is as much a
-//!   deviation as a rise). The floor keeps a baseline with zero spread (identical windows) from
-//!   turning any difference into an infinite deviation: it is a fraction of `|median|` plus an
-//!   absolute floor chosen by the caller.
+//! * Deviation `z = (x - median) / scale`, two-sided (a drop is as much a deviation as a
+//!   rise), with `scale = max(1.4826 MAD, tail, floor)` where `tail` is the 5-95 % quantile
+//!   distance on the side of `x` over 1.645 ([`Thresholds::scale_toward`]). The floor keeps a
+//!   baseline with zero spread (identical windows) from turning any difference into an
+//!   infinite deviation: it is a fraction of `|median|` plus an absolute floor.
 //! * Levels: `|z| >= alert` is an alert, `|z| >= danger` a danger (defaults 4 and 8: for
 //!   Gaussian data `P(|z| >= 4) = 6.3e-5` per window).
 //! * Persistence: a level is reported only when at least `k` of the last `n` windows reach it,
@@ -20,6 +21,9 @@ pub use compare::{
 pub use diagnosis::{Diagnosis, Finding};
 
 use crate::baseline::RobustStats;
+
+/// `Phi^-1(0.95)`: the 95 % quantile of a standard Gaussian, 1.645 standard deviations.
+pub const Z95: f64 = 1.644_853_626_951_472_2;
 
 /// Flag level, ordered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
@@ -69,12 +73,31 @@ impl Default for Thresholds {
 }
 
 impl Thresholds {
-    /// Robust deviation `z` of `x` from `baseline`.
+    /// Robust deviation `z` of `x` from `baseline`, with the scale of the side `x` lies on
+    /// ([`Thresholds::scale_toward`]).
     pub fn deviation(&self, x: f64, baseline: &RobustStats) -> f64 {
-        (x - baseline.median) / self.scale(baseline)
+        (x - baseline.median) / self.scale_toward(x, baseline)
     }
 
-    /// The scale a deviation divides by: `max(1.4826 MAD, relative_floor |median|,
+    /// The scale a deviation of `x` divides by: on the side of the median `x` lies on,
+    /// `max(1.4826 MAD, (q95 - median) / 1.645 (above) or (median - q05) / 1.645 (below),
+    /// relative_floor |median|, absolute_floor)`.
+    ///
+    /// For Gaussian data the MAD and the quantile terms estimate the same standard deviation;
+    /// for the skewed, heavy-tailed healthy distributions of kurtosis-type metrics (FM4, M6A,
+    /// sideband ratios) the quantile term of the long side is larger, so their healthy tail
+    /// does not raise flags while a drop below the short side still does.
+    pub fn scale_toward(&self, x: f64, baseline: &RobustStats) -> f64 {
+        let tail = if x >= baseline.median {
+            (baseline.q95 - baseline.median) / Z95
+        } else {
+            (baseline.median - baseline.q05) / Z95
+        };
+        self.scale(baseline)
+            .max(if tail.is_finite() { tail } else { 0.0 })
+    }
+
+    /// The symmetric part of the scale: `max(1.4826 MAD, relative_floor |median|,
     /// absolute_floor)`.
     pub fn scale(&self, baseline: &RobustStats) -> f64 {
         baseline
