@@ -253,12 +253,24 @@ fn prepare(input: &RunInput) -> CliResult<Prepared> {
     })
 }
 
+/// Fraction of a turn `x.rem_euclid(1.0)`, without the long division of `f64::rem_euclid`
+/// for `0 <= x < 2^63`: there `x - trunc(x)` is exact (the remainder is representable, as for
+/// `fmod`) and truncation is the integer conversion.
+#[inline]
+fn turn_fraction(x: f64) -> f64 {
+    if x >= 0.0 && x < 9.2e18 {
+        x - (x as i64) as f64
+    } else {
+        x.rem_euclid(1.0)
+    }
+}
+
 /// The tachometer pulse train of a block: high while the pinion's marker (angle 0 mod 2 pi)
 /// is within the first [`TACHO_DUTY`] of a revolution.
 fn tacho_train(block: &Block, out: &mut Vec<f64>) {
     out.clear();
     out.extend(block.pinion_angle_rad.iter().map(|a| {
-        if (a / TAU).rem_euclid(1.0) < TACHO_DUTY {
+        if turn_fraction(a / TAU) < TACHO_DUTY {
             TACHO_HIGH_V
         } else {
             0.0
@@ -411,4 +423,35 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         );
     }
     Ok(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::turn_fraction;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn turn_fraction_is_rem_euclid_bit_for_bit() {
+        // Reference: the standard library's exact remainder.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut values: Vec<f64> = (0..100_000).map(|_| rng.random_range(-1e3..1e6)).collect();
+        values.extend([
+            0.0,
+            -0.0,
+            1.0,
+            3.0f64.next_down(),
+            1e17,
+            1e19,
+            -2.5,
+            f64::NAN,
+        ]);
+        for x in values {
+            let (got, expected) = (turn_fraction(x), x.rem_euclid(1.0));
+            assert!(
+                got.to_bits() == expected.to_bits() || (got.is_nan() && expected.is_nan()),
+                "{x}: {got} instead of {expected}"
+            );
+        }
+    }
 }

@@ -89,6 +89,16 @@ pub trait MeshExcitation {
     fn pinion_teeth(&self) -> Option<u32> {
         None
     }
+
+    /// The period P (rad of the pinion) by which [`MeshExcitation::at`] reduces a non-negative
+    /// angle with the exact remainder, `theta mod P = theta - floor(theta / P) P` (what
+    /// `f64::rem_euclid` returns for `theta >= 0`), so that `at(theta)` and `at(theta mod P)`
+    /// are the same bit for bit. The simulator then hands over the angle already reduced, which
+    /// spares the excitation the long division of a large angle. `None` (the default) when the
+    /// excitation does not reduce its angle that way.
+    fn exact_period_rad(&self) -> Option<f64> {
+        None
+    }
 }
 
 impl<T: MeshExcitation + ?Sized> MeshExcitation for &T {
@@ -104,6 +114,9 @@ impl<T: MeshExcitation + ?Sized> MeshExcitation for &T {
     }
     fn pinion_teeth(&self) -> Option<u32> {
         (**self).pinion_teeth()
+    }
+    fn exact_period_rad(&self) -> Option<f64> {
+        (**self).exact_period_rad()
     }
 }
 
@@ -375,5 +388,10 @@ impl MeshExcitation for crate::stiffness::MeshTable {
     }
     fn pinion_teeth(&self) -> Option<u32> {
         Some(crate::stiffness::MeshTable::pinion_teeth(self))
+    }
+    /// The table's period: its lookup starts with `theta.rem_euclid(period)`, exact for
+    /// `theta >= 0`, and returns `theta` itself for `0 <= theta < period`.
+    fn exact_period_rad(&self) -> Option<f64> {
+        Some(self.period_rad())
     }
 }

@@ -187,11 +187,20 @@ fn table_generator(scenario: &LoadedScenario) -> SignalGenerator<MeshTable, Oper
     .unwrap()
 }
 
+/// `x.rem_euclid(1.0)` as `gearcm simulate` computes it (`turn_fraction`).
+fn turn_fraction(x: f64) -> f64 {
+    if x >= 0.0 && x < 9.2e18 {
+        x - (x as i64) as f64
+    } else {
+        x.rem_euclid(1.0)
+    }
+}
+
 /// The tachometer pulse train of `gearcm simulate`.
 fn tacho_train(block: &Block, out: &mut Vec<f64>) {
     out.clear();
     out.extend(block.pinion_angle_rad.iter().map(|a| {
-        if (a / TAU).rem_euclid(1.0) < TACHO_DUTY {
+        if turn_fraction(a / TAU) < TACHO_DUTY {
             TACHO_HIGH_V
         } else {
             0.0
