@@ -121,6 +121,10 @@ struct MeshEval {
     w: [f64; DOF],
     /// Net friction direction sum_i share_i lambda_i.
     friction_sign: f64,
+    /// Friction arm sums `sum_i share_i lambda_i s_i` about the pinion and
+    /// `sum_i share_i lambda_i (L - s_i)` about the gear (m).
+    pinion_arm_m: f64,
+    gear_arm_m: f64,
 }
 
 /// Exact reduction of a non-negative pinion angle modulo the period P of an excitation
@@ -241,9 +245,20 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     c0: [f64; DOF],
     /// Mesh projection g.
     g: [f64; DOF],
+    /// `g . D^-1 w = gz_base + gz_pinion S_p + gz_gear S_g` with the friction arm sums S_p, S_g:
+    /// `gz_base = r_bp^2 / D_0 + r_bg^2 / D_1 + 1 / D_2 + 1 / D_3`, `gz_pinion = mu r_bp / D_0`,
+    /// `gz_gear = mu r_bg / D_1`.
+    gz_base: f64,
+    gz_pinion: f64,
+    gz_gear: f64,
     q: [f64; DOF],
     v: [f64; DOF],
     a: [f64; DOF],
+    /// Newmark predictors of the next step, `q + h v + h^2/4 a` and `v + h/2 a`, kept from the
+    /// end of the previous step (there `qp + h vp + h^2 a` and `vp + h a` in the previous step's
+    /// predictors, which puts one multiply-add between the new acceleration and them).
+    q_pred: [f64; DOF],
+    v_pred: [f64; DOF],
     in_contact: bool,
     last: Sample,
     /// Reduction of the pinion angle by the excitation's exact period, if it has one.
@@ -368,6 +383,13 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             inv_dynamic[i] = 1.0 / (m[i] + 0.5 * step_s * c0[i] + 0.25 * step_s * step_s * k0[i]);
         }
         let g = model.mesh_projection();
+        let mu = p.friction_coeff;
+        let gz_base = g[0] * g[0] * inv_dynamic[0]
+            + g[1] * g[1] * inv_dynamic[1]
+            + inv_dynamic[2]
+            + inv_dynamic[3];
+        let gz_pinion = mu * p.pinion_base_radius_m * inv_dynamic[0];
+        let gz_gear = mu * p.gear_base_radius_m * inv_dynamic[1];
         let period = excitation.exact_period_rad().and_then(PeriodReduction::new);
 
         let mut sim = Self {
@@ -387,9 +409,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             k0,
             c0,
             g,
+            gz_base,
+            gz_pinion,
+            gz_gear,
             q: [0.0; DOF],
             v: [0.0; DOF],
             a: [0.0; DOF],
+            q_pred: [0.0; DOF],
+            v_pred: [0.0; DOF],
             in_contact: true,
             last: Sample::default(),
             period,
@@ -429,8 +456,15 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let force = if self.in_contact { trial } else { 0.0 };
         let rhs = self.rhs(&drive, &q, &v);
         let m = self.model.mass_diagonal();
+        let (h, hh4, h2) = (
+            self.step_s,
+            0.25 * self.step_s * self.step_s,
+            0.5 * self.step_s,
+        );
         for i in 0..DOF {
             self.a[i] = (rhs[i] - mesh.w[i] * force) / m[i];
+            self.q_pred[i] = self.q[i] + h * self.v[i] + hh4 * self.a[i];
+            self.v_pred[i] = self.v[i] + h2 * self.a[i];
         }
         self.last = self.sample(&drive, &mesh, force);
     }
@@ -537,6 +571,8 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
                 -mu * sum_sign,
             ],
             friction_sign: sum_sign,
+            pinion_arm_m: sum_pinion_arm,
+            gear_arm_m: sum_gear_arm,
         }
     }
 
@@ -587,12 +623,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let hh4 = 0.25 * h * h;
         let h2 = 0.5 * h;
         let drive = self.drive.at(t_next);
-        let mut qp = [0.0; DOF];
-        let mut vp = [0.0; DOF];
-        for i in 0..DOF {
-            qp[i] = self.q[i] + h * self.v[i] + hh4 * self.a[i];
-            vp[i] = self.v[i] + h2 * self.a[i];
-        }
+        let (qp, vp) = (self.q_pred, self.v_pred);
         let mesh = self.mesh_eval(&drive, &qp, &vp);
         let g = &self.g;
         let r = self.rhs(&drive, &qp, &vp);
@@ -617,7 +648,9 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             z[i] = inv[i] * mesh.w[i];
             y[i] = a_free[i] - z[i] * force_pred;
         }
-        let gz = project(g, &z);
+        // g . z, from the friction arm sums: three operations after the table lookup instead of
+        // the projection of z.
+        let gz = self.gz_base + self.gz_pinion * mesh.pinion_arm_m + self.gz_gear * mesh.gear_arm_m;
         let gy = ga_free - gz * force_pred;
         // The reciprocal depends only on the mesh state, so it is computed off the chain that
         // carries the state from step to step.
@@ -644,9 +677,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             self.a = a_free;
             0.0
         };
+        let hh = h * h;
         for i in 0..DOF {
             self.q[i] = qp[i] + hh4 * self.a[i];
             self.v[i] = vp[i] + h2 * self.a[i];
+            // q + h v + h^2/4 a and v + h/2 a of the next step, with q = qp + h^2/4 a and
+            // v = vp + h/2 a substituted.
+            self.q_pred[i] = (qp[i] + h * vp[i]) + hh * self.a[i];
+            self.v_pred[i] = vp[i] + h * self.a[i];
         }
         self.in_contact = contact;
         (drive, mesh, force)
