@@ -308,7 +308,14 @@ impl LogWriter {
                 channels: self.channels.len(),
             });
         };
-        if let Some(position) = samples.iter().position(|s| !s.to_f32().is_finite()) {
+        // One pass without an early exit (it vectorises); the position only when one is bad.
+        let any_bad = samples
+            .iter()
+            .fold(false, |bad, s| bad | !s.to_f32().is_finite());
+        if let Some(position) = any_bad
+            .then(|| samples.iter().position(|s| !s.to_f32().is_finite()))
+            .flatten()
+        {
             return Err(McapError::NonFiniteSample {
                 path: self.path.clone(),
                 topic: state.topic.clone(),
