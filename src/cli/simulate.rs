@@ -258,7 +258,7 @@ fn prepare(input: &RunInput) -> CliResult<Prepared> {
 /// `fmod`) and truncation is the integer conversion.
 #[inline]
 fn turn_fraction(x: f64) -> f64 {
-    if x >= 0.0 && x < 9.2e18 {
+    if (0.0..9.2e18).contains(&x) {
         x - (x as i64) as f64
     } else {
         x.rem_euclid(1.0)

@@ -189,7 +189,7 @@ fn table_generator(scenario: &LoadedScenario) -> SignalGenerator<MeshTable, Oper
 
 /// `x.rem_euclid(1.0)` as `gearcm simulate` computes it (`turn_fraction`).
 fn turn_fraction(x: f64) -> f64 {
-    if x >= 0.0 && x < 9.2e18 {
+    if (0.0..9.2e18).contains(&x) {
         x - (x as i64) as f64
     } else {
         x.rem_euclid(1.0)
