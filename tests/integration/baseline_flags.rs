@@ -37,8 +37,8 @@ fn mad_sigma_estimates_a_gaussian_standard_deviation() {
 
 #[test]
 fn deviation_levels_and_persistence() {
-    let base = RobustStats::from_values(&[9.0, 10.0, 11.0, 10.0, 10.0]).unwrap();
-    // median 10, MAD 0 -> the scale is the 1 % floor of the median, 0.1.
+    let base = RobustStats::from_values(&[10.0; 11]).unwrap();
+    // median 10, MAD 0 and q05 = q95 = 10 -> the scale is the 1 % floor of the median, 0.1.
     let t = Thresholds::default();
     assert!((t.deviation(10.5, &base) - 5.0).abs() < 1e-12);
     assert_eq!(t.level(t.deviation(10.5, &base)), Some(Level::Alert));
@@ -48,6 +48,21 @@ fn deviation_levels_and_persistence() {
         "two-sided"
     );
     assert_eq!(t.level(f64::NAN), None);
+    // The tail term: for [9, 10, 10, 10, 11] (sorted) the type-7 quantiles are
+    // q05 = 9 + 0.2 (10 - 9) = 9.2 and q95 = 10 + 0.8 (11 - 10) = 10.8, the MAD is 0, so both
+    // sides scale by 0.8 / 1.6448536 = 0.486366 (above the 0.1 floor).
+    let skew = RobustStats::from_values(&[9.0, 10.0, 11.0, 10.0, 10.0]).unwrap();
+    assert!((t.deviation(10.5, &skew) - 0.5 / (0.8 / 1.644_853_626_951_472)).abs() < 1e-12);
+    assert!((t.deviation(9.0, &skew) + 1.0 / (0.8 / 1.644_853_626_951_472)).abs() < 1e-12);
+    // A long upper tail widens only the upper side: for [1 x 19, 11, 21] (n = 21) the median
+    // is 1, the MAD 0, q05 = 1 and q95 (h = 20 x 0.95 = 19, the 20th value) = 11.
+    let mut tail = vec![1.0; 19];
+    tail.extend([11.0, 21.0]);
+    let tail = RobustStats::from_values(&tail).unwrap();
+    let up = 10.0 / 1.644_853_626_951_472; // (q95 - median) / z95 = 6.0796
+    assert!((t.scale_toward(5.0, &tail) - up).abs() < 1e-12);
+    // Below the median only the 1 % floor (0.01) remains.
+    assert!((t.scale_toward(0.5, &tail) - 0.01).abs() < 1e-15);
     // 3 of the last 5: a lone spike is not reported, three in five windows are.
     let o = Some(Level::Ok);
     let a = Some(Level::Alert);

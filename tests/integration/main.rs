@@ -2,6 +2,8 @@
 
 mod baseline_flags;
 mod cli;
+mod compare;
+mod compare_cli;
 mod dashboards;
 mod dynamics;
 mod dynamics_study;

@@ -1,0 +1,361 @@
+//! `gearcm baseline`, `compare`, `report`, `demo` and `study detection` from the outside.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn gearcm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gearcm"))
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gearcm-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn run(args: &[&str]) -> Output {
+    gearcm().current_dir(root()).args(args).output().unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not one JSON object ({e}): {}\nstderr: {}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Two healthy 3 s logs (new seeds) and a 2 mm crack log, their features and a baseline from
+/// the healthy ones, built once for all tests. Returns (baseline, crack log, healthy features).
+fn fixture() -> (PathBuf, PathBuf, PathBuf) {
+    static FIXTURE: std::sync::OnceLock<(PathBuf, PathBuf, PathBuf)> = std::sync::OnceLock::new();
+    FIXTURE.get_or_init(build_fixture).clone()
+}
+
+fn build_fixture() -> (PathBuf, PathBuf, PathBuf) {
+    let mut logs = Vec::new();
+    for (name, scenario, seed) in [
+        ("h1.mcap", "datasets/scenarios/seed000-healthy.toml", "11"),
+        ("h2.mcap", "datasets/scenarios/seed000-healthy.toml", "12"),
+        (
+            "crack.mcap",
+            "datasets/scenarios/seed000-crack-2mm.toml",
+            "13",
+        ),
+    ] {
+        let out = tmp(name);
+        let o = run(&[
+            "simulate",
+            "--scenario",
+            scenario,
+            "--seed",
+            seed,
+            "--duration-s",
+            "3",
+            "--out",
+            s(&out),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        logs.push(out);
+    }
+    let features = tmp("healthy.csv");
+    let o = run(&[
+        "features",
+        s(&logs[0]),
+        s(&logs[1]),
+        "--window-s",
+        "0.5",
+        "--out",
+        s(&features),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let baseline = tmp("baseline.json");
+    let o = run(&[
+        "baseline",
+        s(&features),
+        "--gear",
+        "datasets/gears/spur-22-133.toml",
+        "--out",
+        s(&baseline),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&o);
+    // `rows` is the number of windows in the table.
+    let rows = j["rows"].as_u64().unwrap();
+    let table = std::fs::read_to_string(&features).unwrap();
+    assert_eq!(
+        rows as usize,
+        table.lines().count() - 1,
+        "rows = table rows"
+    );
+    assert_eq!(j["kind"], "data-driven");
+    assert_eq!(j["schema_version"], 1);
+    (baseline, logs[2].clone(), features)
+}
+
+#[test]
+fn baseline_compare_and_report_end_to_end() {
+    let (baseline, crack, features) = fixture();
+    // Fewer than 10 windows per bin: the warning is stated in the baseline.
+    let b: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&baseline).unwrap()).unwrap();
+    assert_eq!(b["gear"]["pinion_teeth"], 22);
+    assert!(b["bins"].as_array().unwrap().len() >= 1);
+
+    // The healthy table against itself: nothing flagged; the crack log: flagged, with a
+    // diagnosis naming the pinion; --fail-on alert -> exit 1.
+    let flags = tmp("flags.parquet");
+    let o = run(&[
+        "compare",
+        s(&features),
+        s(&crack),
+        "--window-s",
+        "0.5",
+        "--baseline",
+        s(&baseline),
+        "--out",
+        s(&flags),
+        "--fail-on",
+        "alert",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let j = json(&o);
+    let logs = j["logs"].as_array().unwrap();
+    assert_eq!(
+        logs.len(),
+        3,
+        "two healthy logs (from the table) and the crack log"
+    );
+    for l in logs {
+        for key in ["file", "status", "score", "diagnosis"] {
+            assert!(l.get(key).is_some(), "{key} missing in {l}");
+        }
+        let file = l["file"].as_str().unwrap();
+        if file.ends_with("crack.mcap") {
+            assert_ne!(l["status"], "ok", "{l}");
+            assert_eq!(l["finding"], "local_fault", "{l}");
+            assert_eq!(l["gear"], "pinion", "{l}");
+        } else {
+            assert_eq!(l["status"], "ok", "{l}");
+        }
+    }
+    assert!(flags.is_file());
+    // Without --fail-on the exit code is 0.
+    let o = run(&[
+        "compare",
+        s(&crack),
+        "--window-s",
+        "0.5",
+        "--baseline",
+        s(&baseline),
+        "--out",
+        s(&tmp("flags2.csv")),
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+
+    // The report: one self-contained HTML file.
+    let html = tmp("report.html");
+    let o = run(&[
+        "report",
+        s(&crack),
+        "--window-s",
+        "0.5",
+        "--baseline",
+        s(&baseline),
+        "--out",
+        s(&html),
+        "--mcap-dir",
+        s(&tmp("analysis")),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&o);
+    assert_eq!(j["path"], s(&html));
+    let text = std::fs::read_to_string(&html).unwrap();
+    assert!(text.contains("id=\"summary\"") && text.contains("crack.mcap"));
+    assert!(!text.contains("<script") && !text.contains("http://") && !text.contains("https://"));
+    assert_eq!(j["analysis_logs"].as_array().unwrap().len(), 1);
+}
+
+#[test]
+fn unreadable_input_is_flagged_never_ok() {
+    let (baseline, _, _) = fixture();
+    let bad = tmp("garbage.mcap");
+    std::fs::write(&bad, b"not an mcap file").unwrap();
+    let o = run(&[
+        "compare",
+        s(&bad),
+        "--baseline",
+        s(&baseline),
+        "--out",
+        s(&tmp("flags-bad.csv")),
+        "--fail-on",
+        "alert",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let j = json(&o);
+    let l = &j["logs"][0];
+    assert_eq!(l["status"], "alert");
+    assert_eq!(l["analysed"], false);
+    assert!(l["diagnosis"].as_str().unwrap().starts_with("Not analysed"));
+}
+
+#[test]
+fn bad_baselines_and_tables_are_errors_naming_the_file() {
+    let (baseline, crack, _) = fixture();
+    // Another schema version.
+    let text = std::fs::read_to_string(&baseline).unwrap();
+    let old = tmp("old-baseline.json");
+    std::fs::write(
+        &old,
+        text.replacen("\"schema_version\": 1", "\"schema_version\": 99", 1),
+    )
+    .unwrap();
+    let o = run(&[
+        "compare",
+        s(&crack),
+        "--baseline",
+        s(&old),
+        "--out",
+        s(&tmp("f.csv")),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("old-baseline.json") && err.contains("99"),
+        "{err}"
+    );
+    // A table without the feature-table columns.
+    let t = tmp("not-features.csv");
+    std::fs::write(&t, "a,b\n1,2\n").unwrap();
+    let o = run(&["baseline", s(&t), "--out", s(&tmp("b2.json"))]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("not-features.csv") && err.contains("`file`"),
+        "{err}"
+    );
+    // No input at all.
+    let o = run(&["baseline", "--out", s(&tmp("b3.json"))]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn model_based_baseline_from_the_scenario() {
+    let out = tmp("model.json");
+    let o = run(&[
+        "baseline",
+        "--model",
+        "--scenario",
+        "datasets/scenarios/seed000-healthy.toml",
+        "--runs",
+        "3",
+        "--duration-s",
+        "1.1",
+        "--window-s",
+        "0.5",
+        "--out",
+        s(&out),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&o);
+    assert_eq!(j["kind"], "model-based");
+    // 3 runs x 2 windows of 0.5 s in 1.0 s of log (1.1 s less the 0.1 s transient).
+    assert_eq!(j["rows"], 6);
+    // 6 windows < 10: stated.
+    assert!(!j["warnings"].as_array().unwrap().is_empty());
+    let b: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(b["model"]["runs"], "3");
+    assert_eq!(b["gear"]["gear_teeth"], 133);
+}
+
+#[test]
+fn demo_runs_the_whole_pipeline_and_tells_the_classes_apart() {
+    let out = tmp("demo");
+    let o = run(&["demo", "--out", s(&out), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&o);
+    let report = PathBuf::from(j["report"].as_str().unwrap());
+    assert!(report.is_file());
+    // The truth is in the bundled sweeps: demo-faults.toml is [none, crack 2 mm, crack 3.5 mm,
+    // spall, broken tooth]; demo-mods.toml is pinion shift [0, 0.3] x relief [0, 20 um], the
+    // first being the as-designed pair.
+    let expect = [
+        ("check-faults/log-0000.mcap", "healthy"),
+        ("check-faults/log-0001.mcap", "local_fault"),
+        ("check-faults/log-0002.mcap", "local_fault"),
+        ("check-faults/log-0003.mcap", "local_fault"),
+        ("check-faults/log-0004.mcap", "broken_tooth"),
+        ("check-mods/log-0000.mcap", "healthy"),
+        ("check-mods/log-0001.mcap", "modification_deviation"),
+        ("check-mods/log-0002.mcap", "modification_deviation"),
+        ("check-mods/log-0003.mcap", "modification_deviation"),
+    ];
+    let logs = j["logs"].as_array().unwrap();
+    assert_eq!(logs.len(), expect.len());
+    for (file, finding) in expect {
+        let l = logs
+            .iter()
+            .find(|l| l["file"].as_str().unwrap().ends_with(file))
+            .unwrap_or_else(|| panic!("{file} missing"));
+        assert_eq!(l["finding"], finding, "{file}: {l}");
+        assert_eq!(l["status"] == "ok", finding == "healthy", "{file}: {l}");
+    }
+    assert_eq!(j["analysis_logs"].as_array().unwrap().len(), expect.len());
+}
+
+#[test]
+fn detection_study_meets_the_acceptance_rates() {
+    // The acceptance criteria: at least 95 % of logs with a root crack of half the
+    // crack range or deeper flagged, at most 2 % of healthy logs, on seeds, noise levels and
+    // operating points the baseline never saw (100 healthy and 40 deep-crack logs at --scale 1).
+    let out = tmp("detection");
+    let o = run(&["study", "detection", "--out", s(&out), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&o);
+    let healthy = j["healthy_flagged_rate"].as_f64().unwrap();
+    let deep = j["deep_crack_flagged_rate"].as_f64().unwrap();
+    assert!(healthy <= 0.02, "healthy flagged {healthy}");
+    assert!(deep >= 0.95, "deep cracks flagged {deep}");
+    // Local faults and modification deviations are told apart: each class
+    // gets its own finding in at least 85 % of its logs (a bound of ours on the confusion
+    // table, not the issue's; spalls reach 17 of 20 in the run the README quotes).
+    for (class, finding) in [
+        ("crack >= half range", "local_fault"),
+        ("spall", "local_fault"),
+        ("modification", "modification_deviation"),
+    ] {
+        let c = j["classes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["class"] == class)
+            .unwrap();
+        let n = c["logs"].as_f64().unwrap();
+        let right = c["findings"][finding].as_f64().unwrap();
+        assert!(right / n >= 0.85, "{class}: {c}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
