@@ -113,27 +113,125 @@ impl Kinematics {
 /// A harmonic family found in an amplitude spectrum.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DetectedLine {
-    /// Interpolated frequency of the family's fundamental (Hz).
+    /// Frequency of the family's fundamental (Hz), fitted to the lines it explains; the
+    /// fundamental itself need not carry a line.
     pub frequency_hz: f64,
-    /// Its interpolated amplitude (units).
+    /// Interpolated amplitude of the family's strongest line (units).
     pub amplitude: f64,
-    /// Its amplitude over the median amplitude of the searched band.
+    /// That amplitude over the median amplitude of the searched band.
     pub prominence: f64,
+    /// Harmonic number of the strongest line (1: the fundamental).
+    pub strongest_harmonic: u32,
+    /// Lines of the spectrum the family explains.
+    pub lines_matched: usize,
+    /// Lines found in the spectrum (local maxima at least [`MIN_LINE_PROMINENCE`] times the
+    /// band median).
+    pub lines_found: usize,
 }
 
-/// Lowest prominence (line amplitude over the band's median amplitude) of a detected line:
-/// 10, i.e. 20 dB above the spectral floor.
-pub const MIN_PROMINENCE: f64 = 10.0;
+/// Lowest prominence (amplitude over the median amplitude of the searched band) of a spectral
+/// line taken as evidence: 4, i.e. 12 dB above the floor. For Gaussian noise a Welch power bin
+/// averaged over `K` segments is `chi^2_{2K} / (2K)` times its mean, so a noise bin passes 16 times
+/// the median power with probability `exp(-16 ln 2) = 1.5e-5` for `K = 1` (an exponential) and
+/// below `1e-20` for the three or more segments of [`super::ExtractorConfig::for_window`].
+pub const MIN_LINE_PROMINENCE: f64 = 4.0;
 
-/// Harmonics summed in the harmonic-sum search.
-const SEARCH_HARMONICS: usize = 3;
+/// Largest distance (Welch bins) between a line's interpolated frequency and the nearest
+/// harmonic `h f` for the line to count as explained by `f`.
+const MATCH_TOLERANCE_BINS: f64 = 0.25;
+/// Extra weight `mu` on the evidence a family would explain by chance (see [`detect_fundamental`]).
+const CHANCE_MARGIN: f64 = 0.5;
+/// Standard deviations `lambda` of chance evidence a family must exceed.
+const CHANCE_SIGMAS: f64 = 3.0;
+/// The strongest lines whose subharmonics `F/n` are tried as fundamentals.
+const SEED_LINES: usize = 8;
 
-/// The strongest harmonic family of a Hann amplitude spectrum between `min_hz` and `max_hz`.
+/// A line of the spectrum: interpolated frequency (bins), amplitude and weight `ln(A/floor)`.
+#[derive(Debug, Clone, Copy)]
+struct Line {
+    bin: f64,
+    amplitude: f64,
+    weight: f64,
+}
+
+/// Evidence sums of a set of lines: `W = sum w`, `W2 = sum w^2`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Evidence {
+    sum: f64,
+    sum_sq: f64,
+}
+
+impl Evidence {
+    fn of<'a>(lines: impl Iterator<Item = &'a Line>) -> Self {
+        lines.fold(Self::default(), |e, l| Self {
+            sum: e.sum + l.weight,
+            sum_sq: e.sum_sq + l.weight * l.weight,
+        })
+    }
+}
+
+/// The harmonic number of `line` under the fundamental `f` (bins) when it explains it.
+#[inline]
+fn harmonic_of(line: &Line, f: f64) -> Option<f64> {
+    let h = (line.bin / f).round().max(1.0);
+    ((line.bin - h * f).abs() <= MATCH_TOLERANCE_BINS).then_some(h)
+}
+
+/// Chance-corrected score of the fundamental `f` (bins) on `lines` with evidence `all`.
+fn family_score(lines: &[Line], all: Evidence, f: f64) -> f64 {
+    let explained: f64 = lines
+        .iter()
+        .filter(|l| harmonic_of(l, f).is_some())
+        .map(|l| l.weight)
+        .sum();
+    let c = (2.0 * MATCH_TOLERANCE_BINS / f).min(1.0);
+    explained
+        - (1.0 + CHANCE_MARGIN) * c * all.sum
+        - CHANCE_SIGMAS * (c * (1.0 - c) * all.sum_sq).sqrt()
+}
+
+/// Least-squares fundamental `sum w h F / sum w h^2` of the lines `f` explains (bins), with
+/// their count; `f` itself when none.
+fn refit(lines: &[Line], f: f64) -> (f64, usize) {
+    let (mut num, mut den, mut n) = (0.0, 0.0, 0);
+    for l in lines {
+        if let Some(h) = harmonic_of(l, f) {
+            num += l.weight * h * l.bin;
+            den += l.weight * h * h;
+            n += 1;
+        }
+    }
+    if den > 0.0 { (num / den, n) } else { (f, 0) }
+}
+
+/// The fundamental of the harmonic family that best explains the lines of a Hann amplitude
+/// spectrum, searched between `min_hz` and `max_hz`; `None` when no line stands out.
 ///
-/// For each bin `k` in the band the score is the harmonic sum
-/// `s(k) = sum_{h=1}^{3} max_{|j - h k| <= h/2} A_j` (harmonics past the last bin add nothing);
-/// the best `k` is refined by Hann interpolation ([`hann_peak`]). The line is kept only when
-/// its amplitude is at least [`MIN_PROMINENCE`] times the median amplitude of the band.
+/// 1. Lines: local maxima between `min_hz` and the last bin at least [`MIN_LINE_PROMINENCE`]
+///    times the median amplitude `m` of those bins, each refined by Hann interpolation
+///    ([`hann_peak`]) to a frequency `F_i` (bins) and an amplitude `A_i`, weighted
+///    `w_i = ln(A_i / m)`.
+/// 2. Families: for each of the eight strongest lines and `n = 1, 2, ...` while `F/n` is at
+///    least `min_hz`, the candidate `f = F/n`. A line is explained by `f` when it lies within
+///    `tau = 1/4` bin of a harmonic `h f`. With `E(f)` the weight explained, `W = sum w_i`,
+///    `W2 = sum w_i^2` and `c = 2 tau / f` the share of the axis a comb of spacing `f` covers
+///    (the probability that an unrelated line is explained by chance), the score is
+///    `s(f) = E(f) - (1 + mu) c W - lambda sqrt(c (1 - c) W2)`, `mu = 1/2`, `lambda = 3`: the
+///    evidence above what chance would explain, less three standard deviations of that chance
+///    evidence. Low fundamentals cover more of the axis, so a comb of many weak, scattered lines
+///    does not win on noise; a pure mesh family `f_m, 2 f_m, ...` is explained as well by `f_m`
+///    as by any `f_m / k`, and `f_m` wins (its coverage is the smallest). Each candidate is refitted
+///    once by least squares over the lines it explains (`f = sum w h F / sum w h^2`) and the better
+///    of the two kept; ties go to the higher frequency.
+/// 3. Subharmonic check: with `f_1` the best family and `R` the lines it leaves unexplained,
+///    each `f_1 / k` (`k >= 2`, down to `min_hz`) is scored on `R` alone with the same formula
+///    (`E`, `W`, `W2` over `R`); the best positive score replaces `f_1` by `f_1 / k`. So a shaft
+///    line at `f_s` beside mesh lines at `32 f_s` and `64 f_s` gives `f_s`, while a mesh family
+///    with nothing between its harmonics keeps `f_m`.
+/// 4. The result is refitted over every line it explains.
+///
+/// Only candidates up to `max_hz` are kept. The search is for the shaft: a fundamental whose
+/// family explains the strong lines, not the strongest line.
 pub fn detect_fundamental(
     spectrum: &WelchSpectrum,
     min_hz: f64,
@@ -150,37 +248,100 @@ pub fn detect_fundamental(
     if k_min >= k_max {
         return None;
     }
-    let mut best = (k_min, f64::NEG_INFINITY);
-    for k in k_min..=k_max {
-        let mut s = 0.0;
-        for h in 1..=SEARCH_HARMONICS {
-            let c = h * k;
-            if c > last {
-                break;
-            }
-            let r = h / 2;
-            let hi = (c + r).min(last);
-            s += a[c - r..=hi].iter().copied().fold(0.0, f64::max);
-        }
-        if s > best.1 {
-            best = (k, s);
-        }
+    let mut band: Vec<f64> = a[k_min..=last].to_vec();
+    let top = band.iter().copied().fold(0.0, f64::max);
+    if !(top > 0.0 && top.is_finite()) {
+        return None;
     }
-    let mut band: Vec<f64> = a[k_min..=k_max].to_vec();
     let mid = band.len() / 2;
     let median = *band.select_nth_unstable_by(mid, f64::total_cmp).1;
-    let peak = hann_peak(a, df, best.0 as f64 * df, 0)?;
-    let prominence = if median > 0.0 {
-        peak.amplitude / median
-    } else {
-        f64::INFINITY
-    };
-    (prominence >= MIN_PROMINENCE).then_some(DetectedLine {
-        frequency_hz: peak.frequency_hz,
-        amplitude: peak.amplitude,
-        prominence,
+    // A floor of 1e-12 of the largest bin stands for round-off on noiseless signals.
+    let floor = median.max(1e-12 * top);
+    let threshold = MIN_LINE_PROMINENCE * floor;
+    let mut lines: Vec<Line> = Vec::new();
+    for j in k_min..last {
+        if a[j] >= threshold && a[j] > a[j - 1] && a[j] >= a[j + 1] {
+            let p = hann_peak(a, df, j as f64 * df, 0)?;
+            lines.push(Line {
+                bin: p.frequency_hz / df,
+                amplitude: p.amplitude,
+                weight: (p.amplitude / floor).ln(),
+            });
+        }
+    }
+    if lines.is_empty() {
+        return None;
+    }
+    let all = Evidence::of(lines.iter());
+    let mut seeds: Vec<&Line> = lines.iter().collect();
+    seeds.sort_by(|x, y| y.amplitude.total_cmp(&x.amplitude));
+    seeds.truncate(SEED_LINES);
+    let (lo, hi) = (k_min as f64, k_max as f64);
+    let mut best: Option<(f64, f64)> = None; // (score, fundamental in bins)
+    for seed in seeds {
+        let mut n = 1.0;
+        while seed.bin / n >= lo {
+            let f = seed.bin / n;
+            n += 1.0;
+            if f > hi {
+                continue;
+            }
+            let mut cand = (family_score(&lines, all, f), f);
+            let (g, matched) = refit(&lines, f);
+            if matched >= 2 && g >= lo && g <= hi {
+                let s = family_score(&lines, all, g);
+                if s >= cand.0 {
+                    cand = (s, g);
+                }
+            }
+            best = match best {
+                Some(b) if !(cand.0 > b.0 || (cand.0 == b.0 && cand.1 > b.1)) => Some(b),
+                _ => Some(cand),
+            };
+        }
+    }
+    let (score, mut f) = best?;
+    if score <= 0.0 {
+        return None;
+    }
+    // Subharmonic check on the lines the family leaves unexplained.
+    let rest: Vec<Line> = lines
+        .iter()
+        .filter(|l| harmonic_of(l, f).is_none())
+        .copied()
+        .collect();
+    if !rest.is_empty() {
+        let rest_ev = Evidence::of(rest.iter());
+        let mut sub: Option<(f64, f64)> = None;
+        let mut k = 2.0;
+        while f / k >= lo {
+            let s = family_score(&rest, rest_ev, f / k);
+            if s > 0.0 && sub.is_none_or(|b| s > b.0) {
+                sub = Some((s, k));
+            }
+            k += 1.0;
+        }
+        if let Some((_, k)) = sub {
+            f /= k;
+        }
+    }
+    let (f, matched) = refit(&lines, f);
+    let strongest = lines
+        .iter()
+        .filter_map(|l| harmonic_of(l, f).map(|h| (l, h)))
+        .max_by(|x, y| x.0.amplitude.total_cmp(&y.0.amplitude))?;
+    Some(DetectedLine {
+        frequency_hz: f * df,
+        amplitude: strongest.0.amplitude,
+        prominence: strongest.0.amplitude / floor,
+        strongest_harmonic: strongest.1 as u32,
+        lines_matched: matched,
+        lines_found: lines.len(),
     })
 }
+
+/// Harmonics summed by [`harmonic_sum`].
+const SEARCH_HARMONICS: usize = 3;
 
 /// Sum of the amplitudes of harmonics 1..=3 of `f_hz` read within a search radius growing with
 /// the harmonic number (`1 + h * extra` bins).

@@ -22,7 +22,7 @@ pub use extractor::{
     Baseline, Column, Extractor, ExtractorConfig, Na4State, RunState, ShaftBaseline, WindowFeatures,
 };
 pub use kinematics::{
-    DetectedLine, Kinematics, MIN_PROMINENCE, MIN_TEETH, SpeedSource, detect_fundamental,
+    DetectedLine, Kinematics, MIN_LINE_PROMINENCE, MIN_TEETH, SpeedSource, detect_fundamental,
 };
 pub use time::{EvenMoments, TimeStats, even_moments, time_stats};
 pub use tsa::{

@@ -8,8 +8,8 @@
 
 use gearcm::features::{
     Baseline, Column, Extractor, ExtractorConfig, FeatureError, Kinematics, Na4State, OrderSpec,
-    RunState, ShaftBaseline, SpeedSource, WindowFeatures, even_moments, gear_signals,
-    shaft_metrics, time_stats, tsa,
+    RunState, ShaftBaseline, SpeedSource, WindowFeatures, detect_fundamental, even_moments,
+    gear_signals, shaft_metrics, time_stats, tsa,
 };
 use gearcm::spectrum::{EnvelopeAnalyzer, EnvelopeSpectrum, Welch, hann_peak};
 use rand::SeedableRng;
@@ -946,10 +946,15 @@ fn speed_sources_agree_on_the_committed_gear_signal() {
         bias_hz / zp as f64,
         "tacholess speed",
     );
-    // Without tooth counts the strongest harmonic family is the mesh itself.
+    // Without tooth counts the detected line is the pinion shaft, not the mesh: the pinion
+    // sidebands (550 +- 25 Hz) and the comb of the once-per-rev impulse (multiples of 25 Hz
+    // around 3 kHz) are explained by 25 Hz and not by 550 Hz (the subharmonic check of
+    // `detect_fundamental`). Each line it fits is biased by at most the 0.05 bin of the mesh
+    // line above (the others lie further from their neighbours), and a least-squares fit of
+    // lines `F_i = h_i f + e_i` errs by `|sum w h e| / sum w h^2 <= max |e_i|`: 0.125 Hz.
     assert_abs(
         some(fo.shaft_frequency_hz, "line"),
-        zp as f64 * f_p,
+        f_p,
         bias_hz,
         "detected line",
     );
@@ -1151,4 +1156,104 @@ fn columns_cover_the_interface_feature_table() {
     assert_eq!(get("speed_source"), Column::Text("tacho"));
     assert_eq!(get("samples_used"), Column::Count(7));
     assert_eq!(get("fm4"), Column::Float(None));
+}
+
+/// `sum a_i sin(2 pi f_i t + 0.4 i)` over `(f_i, a_i)` plus white Gaussian noise of `sigma`,
+/// `n` samples at `fs`.
+fn tones_in_noise(fs: f64, n: usize, tones: &[(f64, f64)], sigma: f64, seed: u64) -> Vec<f64> {
+    let noise = gaussian(n, sigma, seed);
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            tones
+                .iter()
+                .enumerate()
+                .map(|(j, &(f, a))| a * (2.0 * PI * f * t + 0.4 * j as f64).sin())
+                .sum::<f64>()
+                + noise[i]
+        })
+        .collect()
+}
+
+/// Tacholess setting of the GFD files (datasets/gfd/README.md): 1 s windows at 12.8 kHz give
+/// Welch segments of 4096 samples, bins of 3.125 Hz, fundamentals searched from four bins.
+const TL_FS_HZ: f64 = 12_800.0;
+const TL_N: usize = 12_800;
+
+#[test]
+fn tacholess_finds_the_shaft_under_strong_mesh_harmonics() {
+    // Closed form: a shaft line of amplitude 0.1 at f_s = 29.75 Hz (9.52 bins, off-bin), mesh
+    // lines of amplitude 1 and 0.5 at 32 f_s and 64 f_s, white noise sigma 0.05 (Welch floor
+    // about sigma sqrt(6/M) = 0.0019, so the shaft line stands 34 dB above it). The harmonic
+    // sum of the mesh family is ten times that of the shaft line; the detector must still
+    // return the shaft, within one Welch bin (3.125 Hz), for every seed.
+    let f_s = 29.75;
+    let cfg = ExtractorConfig::for_window(TL_FS_HZ, TL_N);
+    let df = TL_FS_HZ / cfg.welch_segment_len as f64;
+    assert_eq!(df, 3.125);
+    let kin = Kinematics::new(None, None, SpeedSource::Tacholess).unwrap();
+    for seed in 0..4 {
+        let x = tones_in_noise(
+            TL_FS_HZ,
+            TL_N,
+            &[(f_s, 0.1), (32.0 * f_s, 1.0), (64.0 * f_s, 0.5)],
+            0.05,
+            100 + seed,
+        );
+        let spec = Welch::new(TL_FS_HZ, cfg.welch_segment_len, cfg.welch_overlap_len)
+            .unwrap()
+            .spectrum(&x)
+            .unwrap();
+        let line = detect_fundamental(&spec, cfg.tacholess_min_hz, TL_FS_HZ / 2.0)
+            .expect("a line is detected");
+        assert_abs(line.frequency_hz, f_s, df, "detected shaft");
+        assert_eq!(line.lines_matched, 3, "{line:?}");
+        assert_eq!(line.strongest_harmonic, 32, "{line:?}");
+        // Through the extractor: no tooth counts, so the features are in orders of that line.
+        let mut ex = Extractor::new(TL_FS_HZ, TL_N, cfg.clone()).unwrap();
+        let f = ex.extract(&x, 0.0, &kin, &mut RunState::default()).unwrap();
+        assert_eq!(f.speed_source, "tacholess_orders");
+        assert_abs(
+            some(f.shaft_frequency_hz, "shaft"),
+            f_s,
+            df,
+            "extractor shaft",
+        );
+    }
+}
+
+#[test]
+fn tacholess_does_not_invent_a_subharmonic_of_a_pure_mesh_family() {
+    // "Inventing a subharmonic" means returning f_m / k (k >= 2) for a spectrum whose lines
+    // are all harmonics of f_m: here f_m = 952 Hz, 2 f_m, 3 f_m (amplitudes 1, 0.5, 0.25) and
+    // white noise, nothing in between. Every f_m / k explains the same three lines, so no
+    // evidence favours it; the detector must return f_m within one Welch bin (3.125 Hz;
+    // f_m / 2 is 152 bins away).
+    let f_m = 952.0;
+    let cfg = ExtractorConfig::for_window(TL_FS_HZ, TL_N);
+    let df = TL_FS_HZ / cfg.welch_segment_len as f64;
+    let mut welch = Welch::new(TL_FS_HZ, cfg.welch_segment_len, cfg.welch_overlap_len).unwrap();
+    for seed in 0..4 {
+        let x = tones_in_noise(
+            TL_FS_HZ,
+            TL_N,
+            &[(f_m, 1.0), (2.0 * f_m, 0.5), (3.0 * f_m, 0.25)],
+            0.05,
+            200 + seed,
+        );
+        let spec = welch.spectrum(&x).unwrap();
+        let line = detect_fundamental(&spec, cfg.tacholess_min_hz, TL_FS_HZ / 2.0)
+            .expect("a line is detected");
+        assert_abs(line.frequency_hz, f_m, df, "mesh fundamental");
+        assert_eq!(line.lines_matched, 3, "{line:?}");
+    }
+    // Noise alone holds no line: with the five Welch segments of a window a noise bin passes
+    // four times the median amplitude with probability below 1e-20 (MIN_LINE_PROMINENCE).
+    let noise = gaussian(TL_N, 1.0, 300);
+    let spec = welch.spectrum(&noise).unwrap();
+    assert_eq!(spec.segments_used, 5);
+    assert_eq!(
+        detect_fundamental(&spec, cfg.tacholess_min_hz, TL_FS_HZ / 2.0),
+        None
+    );
 }

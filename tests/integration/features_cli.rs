@@ -534,4 +534,37 @@ fn gfd_real_data_opt_in() {
     assert_eq!(df.height() as u64, v["rows"].as_u64().unwrap());
     let rms = df.column("rms").unwrap().f64().unwrap();
     assert!((0..rms.len()).all(|i| rms.get(i).is_some_and(|r| r.is_finite() && r > 0.0)));
+
+    // Tacholess detection without tooth counts. datasets/gfd/README.md: "A spectral look
+    // suggests a shaft line at about 0.0023 cycles/sample with mesh-like lines at 32, 64 and 96
+    // times it (so roughly 12.8 kHz sampling if that line is the 30 Hz shaft)". At the
+    // 12,800 Hz given above that line is 0.0023 * 12800 = 29.44 Hz; the README's "about" has
+    // two significant digits, so 2 % (28.85 to 30.03 Hz) is asserted. The mesh-like line
+    // (32 times it, about 950 Hz) is what the detector must not return. For every file and
+    // channel the median over its 1 s windows must lie in that band.
+    let file = df.column("file").unwrap().str().unwrap();
+    let channel = df.column("channel").unwrap().str().unwrap();
+    let source = df.column("speed_source").unwrap().str().unwrap();
+    let shaft = df.column("shaft_frequency_hz").unwrap().f64().unwrap();
+    let mut by_channel: HashMap<(String, String), Vec<f64>> = HashMap::new();
+    for i in 0..df.height() {
+        assert_eq!(source.get(i), Some("tacholess_orders"), "row {i}");
+        by_channel
+            .entry((
+                file.get(i).unwrap().to_string(),
+                channel.get(i).unwrap().to_string(),
+            ))
+            .or_default()
+            .push(shaft.get(i).unwrap_or(f64::NAN));
+    }
+    assert_eq!(by_channel.len(), 4 * files.len());
+    let readme_hz = 0.0023 * 12_800.0;
+    for ((file, channel), mut f) in by_channel {
+        f.sort_by(f64::total_cmp);
+        let median = f[f.len() / 2];
+        assert!(
+            (median / readme_hz - 1.0).abs() <= 0.02,
+            "{file} {channel}: median detected line {median} Hz, windows {f:?}"
+        );
+    }
 }
