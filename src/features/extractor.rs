@@ -4,8 +4,8 @@ use super::FeatureError;
 use super::kinematics::{Kinematics, SpeedSource, detect_fundamental, harmonic_sum};
 use super::time::time_stats;
 use super::tsa::{
-    MIN_POINTS_PER_REV, OrderSpec, ShaftMetrics, TsaWork, derived_pulse_times, shaft_metrics_with,
-    tsa_into,
+    KeysTable, MIN_POINTS_PER_REV, OrderSpec, ShaftMetrics, TsaWork, derived_pulse_times,
+    shaft_metrics_with, tsa_into,
 };
 use crate::spectrum::{EnvelopeAnalyzer, EnvelopeSpectrum, FftPlans, Welch, WelchSpectrum};
 
@@ -376,6 +376,10 @@ pub struct Extractor {
     pulses: Vec<f64>,
     tsa_buf: Vec<f64>,
     rev_buf: Vec<f64>,
+    /// Keys coefficients of the current window, shared by its TSAs.
+    keys: KeysTable,
+    /// Whether `keys` holds the current window's coefficients.
+    keys_ready: bool,
 }
 
 impl std::fmt::Debug for Extractor {
@@ -471,6 +475,8 @@ impl Extractor {
             pulses: Vec::new(),
             tsa_buf: Vec::new(),
             rev_buf: Vec::new(),
+            keys: KeysTable::default(),
+            keys_ready: false,
         })
     }
 
@@ -524,6 +530,7 @@ impl Extractor {
         let fs = self.sample_rate_hz;
         let nyquist = fs / 2.0;
         let fin = |v: f64| v.is_finite().then_some(v);
+        self.keys_ready = false;
 
         let t = time_stats(window);
         let mut f = WindowFeatures {
@@ -826,7 +833,18 @@ impl Extractor {
                 &derived
             }
         };
-        let (used, _) = tsa_into(window, fs, pulses, &mut self.tsa_buf, &mut self.rev_buf);
+        if !self.keys_ready {
+            self.keys.build(window);
+            self.keys_ready = true;
+        }
+        let (used, _) = tsa_into(
+            window,
+            &self.keys,
+            fs,
+            pulses,
+            &mut self.tsa_buf,
+            &mut self.rev_buf,
+        );
         if used == 0 {
             return None;
         }

@@ -171,37 +171,56 @@ impl Evidence {
 }
 
 /// The harmonic number of `line` under the fundamental `f` (bins) when it explains it.
-#[inline]
-fn harmonic_of(line: &Line, f: f64) -> Option<f64> {
-    let h = (line.bin / f).round().max(1.0);
+///
+/// `h = max(1, round(F / f))` with `1/f` given as `inv_f`, rounded by adding and subtracting
+/// `2^52` (nearest, ties to even; exact for `0 <= F/f < 2^51`), which is cheaper than
+/// `f64::round` on the baseline target.
+#[inline(always)]
+fn harmonic_of(line: &Line, f: f64, inv_f: f64) -> Option<f64> {
+    const MAGIC: f64 = 4_503_599_627_370_496.0; // 2^52
+    let h = ((line.bin * inv_f + MAGIC) - MAGIC).max(1.0);
     ((line.bin - h * f).abs() <= MATCH_TOLERANCE_BINS).then_some(h)
 }
 
-/// Chance-corrected score of the fundamental `f` (bins) on `lines` with evidence `all`.
-fn family_score(lines: &[Line], all: Evidence, f: f64) -> f64 {
-    let explained: f64 = lines
-        .iter()
-        .filter(|l| harmonic_of(l, f).is_some())
-        .map(|l| l.weight)
-        .sum();
+/// The family of the fundamental `f` (bins) on `lines`: the weight it explains, the lines it
+/// explains, and their least-squares fundamental `sum w h F / sum w h^2` (`f` when none).
+#[derive(Debug, Clone, Copy)]
+struct Family {
+    explained: f64,
+    matched: usize,
+    fitted: f64,
+}
+
+fn family(lines: &[Line], f: f64) -> Family {
+    let (mut explained, mut num, mut den, mut matched) = (0.0, 0.0, 0.0, 0);
+    let inv_f = 1.0 / f;
+    for l in lines {
+        if let Some(h) = harmonic_of(l, f, inv_f) {
+            explained += l.weight;
+            num += l.weight * h * l.bin;
+            den += l.weight * h * h;
+            matched += 1;
+        }
+    }
+    Family {
+        explained,
+        matched,
+        fitted: if den > 0.0 { num / den } else { f },
+    }
+}
+
+/// Chance-corrected score of the fundamental `f` (bins) explaining the weight `explained` of
+/// lines with evidence `all`.
+fn score_of(explained: f64, all: Evidence, f: f64) -> f64 {
     let c = (2.0 * MATCH_TOLERANCE_BINS / f).min(1.0);
     explained
         - (1.0 + CHANCE_MARGIN) * c * all.sum
         - CHANCE_SIGMAS * (c * (1.0 - c) * all.sum_sq).sqrt()
 }
 
-/// Least-squares fundamental `sum w h F / sum w h^2` of the lines `f` explains (bins), with
-/// their count; `f` itself when none.
-fn refit(lines: &[Line], f: f64) -> (f64, usize) {
-    let (mut num, mut den, mut n) = (0.0, 0.0, 0);
-    for l in lines {
-        if let Some(h) = harmonic_of(l, f) {
-            num += l.weight * h * l.bin;
-            den += l.weight * h * h;
-            n += 1;
-        }
-    }
-    if den > 0.0 { (num / den, n) } else { (f, 0) }
+/// Chance-corrected score of the fundamental `f` (bins) on `lines` with evidence `all`.
+fn family_score(lines: &[Line], all: Evidence, f: f64) -> f64 {
+    score_of(family(lines, f).explained, all, f)
 }
 
 /// The fundamental of the harmonic family that best explains the lines of a Hann amplitude
@@ -286,9 +305,10 @@ pub fn detect_fundamental(
             if f > hi {
                 continue;
             }
-            let mut cand = (family_score(&lines, all, f), f);
-            let (g, matched) = refit(&lines, f);
-            if matched >= 2 && g >= lo && g <= hi {
+            let fam = family(&lines, f);
+            let mut cand = (score_of(fam.explained, all, f), f);
+            let g = fam.fitted;
+            if fam.matched >= 2 && g >= lo && g <= hi {
                 let s = family_score(&lines, all, g);
                 if s >= cand.0 {
                     cand = (s, g);
@@ -307,7 +327,7 @@ pub fn detect_fundamental(
     // Subharmonic check on the lines the family leaves unexplained.
     let rest: Vec<Line> = lines
         .iter()
-        .filter(|l| harmonic_of(l, f).is_none())
+        .filter(|l| harmonic_of(l, f, 1.0 / f).is_none())
         .copied()
         .collect();
     if !rest.is_empty() {
@@ -325,10 +345,11 @@ pub fn detect_fundamental(
             f /= k;
         }
     }
-    let (f, matched) = refit(&lines, f);
+    let fam = family(&lines, f);
+    let (f, matched) = (fam.fitted, fam.matched);
     let strongest = lines
         .iter()
-        .filter_map(|l| harmonic_of(l, f).map(|h| (l, h)))
+        .filter_map(|l| harmonic_of(l, f, 1.0 / f).map(|h| (l, h)))
         .max_by(|x, y| x.0.amplitude.total_cmp(&y.0.amplitude))?;
     Some(DetectedLine {
         frequency_hz: f * df,

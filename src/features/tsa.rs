@@ -22,7 +22,8 @@ pub struct Tsa {
 /// `x[i-1] (-mu^3 + 2mu^2 - mu)/2 + x[i] (3mu^3 - 5mu^2 + 2)/2 + x[i+1] (-3mu^3 + 4mu^2 + mu)/2`
 /// `+ x[i+2] (mu^3 - mu^2)/2`; it passes through the samples and reproduces quadratics exactly.
 /// Indices outside the slice are clamped to its ends.
-#[inline]
+#[cold]
+#[inline(never)]
 fn keys_cubic(x: &[f64], u: f64) -> f64 {
     let fl = u.floor();
     let i = fl as isize;
@@ -35,61 +36,97 @@ fn keys_cubic(x: &[f64], u: f64) -> f64 {
 /// form: `b + mu (c - a)/2 + mu^2 (a - 5b/2 + 2c - d/2) + mu^3 ((d - a)/2 + 3(b - c)/2)`.
 #[inline(always)]
 fn keys_weights(mu: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
+    keys_horner(mu, keys_coefficients(a, b, c, d))
+}
+
+/// The polynomial coefficients `[b, (c - a)/2, a - 5b/2 + 2c - d/2, (d - a)/2 + 3(b - c)/2]` of
+/// the Keys cubic between the middle samples `b` and `c`.
+#[inline(always)]
+fn keys_coefficients(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
     let c1 = 0.5 * (c - a);
     let c2 = a - 2.5 * b + 2.0 * c - 0.5 * d;
     let c3 = 0.5 * (d - a) + 1.5 * (b - c);
-    b + mu * (c1 + mu * (c2 + mu * c3))
+    [b, c1, c2, c3]
 }
 
-/// Resamples one revolution: `rev[j]` at sample position `u0 + j du` (`u0 >= 0`).
-fn resample_revolution(x: &[f64], u0: f64, du: f64, rev: &mut [f64]) {
-    let n = x.len();
-    let u_end = u0 + rev.len() as f64 * du;
-    if u0 >= 1.0 && u_end + 3.0 < n as f64 {
-        // Interior: every tap exists. Positions are >= 1, so truncation is the floor. Four
-        // points at a time, in lanes the compiler can keep in vector registers; the position
-        // is `u0 + j du` from a float counter (no slow usize-to-float conversion).
-        const W: usize = 4;
-        let mut chunks = rev.chunks_exact_mut(W);
-        let mut jf = 0.0;
-        for chunk in &mut chunks {
-            let mut mu = [0.0; W];
-            let mut taps = [[0.0; 4]; W];
-            for q in 0..W {
-                let u = u0 + (jf + q as f64) * du;
-                let i = u as i64;
-                mu[q] = u - i as f64;
-                let i = i as usize;
-                taps[q].copy_from_slice(&x[i - 1..i + 3]);
-            }
-            for q in 0..W {
-                let [a, b, c, d] = taps[q];
-                chunk[q] = keys_weights(mu[q], a, b, c, d);
-            }
-            jf += W as f64;
+/// `k0 + mu (k1 + mu (k2 + mu k3))`.
+#[inline(always)]
+fn keys_horner(mu: f64, [k0, k1, k2, k3]: [f64; 4]) -> f64 {
+    k0 + mu * (k1 + mu * (k2 + mu * k3))
+}
+
+/// The Keys coefficients of every sample interval of one signal, computed once and shared by
+/// the revolutions of every TSA of that signal: entry `i - 1` holds those of `[i, i + 1]`
+/// (samples `i - 1 ..= i + 2`), `i = 1 ..= n - 3`. The same expressions as [`keys_weights`], so
+/// the resampled values are bit-identical to evaluating the taps point by point.
+#[derive(Debug, Default)]
+pub(crate) struct KeysTable {
+    coefficients: Vec<[f64; 4]>,
+}
+
+impl KeysTable {
+    /// Fills the table for `x` (empty when `x` has fewer than four samples).
+    pub(crate) fn build(&mut self, x: &[f64]) {
+        self.coefficients.clear();
+        let m = x.len().saturating_sub(3);
+        if m == 0 {
+            return;
         }
-        for r in chunks.into_remainder() {
-            let u = u0 + jf * du;
-            jf += 1.0;
-            let i = u as i64;
-            let mu = u - i as f64;
-            let i = i as usize;
-            *r = keys_weights(mu, x[i - 1], x[i], x[i + 1], x[i + 2]);
-        }
+        let (a, b, c, d) = (&x[..m], &x[1..m + 1], &x[2..m + 2], &x[3..m + 3]);
+        self.coefficients.extend(
+            a.iter()
+                .zip(b)
+                .zip(c)
+                .zip(d)
+                .map(|(((&a, &b), &c), &d)| keys_coefficients(a, b, c, d)),
+        );
+    }
+}
+
+/// The Keys interpolation of `x` at position `u >= 0` from its coefficient table (see
+/// [`resample_revolution`]).
+#[inline(always)]
+fn keys_at(x: &[f64], coefficients: &[[f64; 4]], u: f64) -> f64 {
+    const MAGIC: f64 = 4_503_599_627_370_496.0; // 2^52
+    const MANTISSA: u64 = (1 << 52) - 1;
+    let rounded = u + MAGIC;
+    let t = rounded - MAGIC;
+    let up = t > u;
+    let floor = if up { t - 1.0 } else { t };
+    let i = (rounded.to_bits() & MANTISSA) as usize - up as usize;
+    match coefficients.get(i.wrapping_sub(1)) {
+        Some(&c) => keys_horner(u - floor, c),
+        None => keys_cubic(x, u),
+    }
+}
+
+/// Resamples one revolution: `rev[j]` at sample position `u0 + j du` (`u0 >= 0`); `table` is
+/// the [`KeysTable`] of `x`.
+///
+/// Positions come from a float counter (no slow usize-to-float conversion), four at a time so
+/// that their evaluations overlap. The floor `i` of a position `u` comes from the bits of
+/// `u + 2^52`, which holds `u` rounded to the nearest integer in its low mantissa bits (exact
+/// for `0 <= u < 2^51`), less one where that rounded up: the same `i` and `mu = u - i` as a
+/// truncating cast, without the cast's saturation checks. Where a tap is missing (`i < 1` or
+/// `i + 2 >= n`) [`keys_cubic`] clamps the indices.
+fn resample_revolution(x: &[f64], table: &KeysTable, u0: f64, du: f64, rev: &mut [f64]) {
+    let coefficients: &[[f64; 4]] = if table.coefficients.len() + 3 == x.len() {
+        &table.coefficients
     } else {
-        let mut jf = 0.0;
-        for r in rev.iter_mut() {
-            let u = u0 + jf * du;
-            jf += 1.0;
-            let i = u as i64;
-            *r = if i >= 1 && ((i + 2) as usize) < n {
-                let mu = u - i as f64;
-                let i = i as usize;
-                keys_weights(mu, x[i - 1], x[i], x[i + 1], x[i + 2])
-            } else {
-                keys_cubic(x, u)
-            };
+        &[]
+    };
+    const W: usize = 4;
+    let mut chunks = rev.chunks_exact_mut(W);
+    let mut jf = 0.0;
+    for chunk in &mut chunks {
+        for (q, r) in chunk.iter_mut().enumerate() {
+            *r = keys_at(x, coefficients, u0 + (jf + q as f64) * du);
         }
+        jf += W as f64;
+    }
+    for r in chunks.into_remainder() {
+        *r = keys_at(x, coefficients, u0 + jf * du);
+        jf += 1.0;
     }
 }
 
@@ -112,9 +149,11 @@ pub(crate) fn check_pulses(pulse_times_s: &[f64]) -> Result<(), FeatureError> {
 }
 
 /// Accumulates the TSA of `x` into `out` (its length is `L`), using `rev` (length `L`) as
-/// scratch; returns `(used, skipped)`. `out` is NaN when no revolution was usable.
+/// scratch, with `table` the [`KeysTable`] of `x`; returns `(used, skipped)`. `out` is NaN when
+/// no revolution was usable.
 pub(crate) fn tsa_into(
     x: &[f64],
+    table: &KeysTable,
     sample_rate_hz: f64,
     pulse_times_s: &[f64],
     out: &mut [f64],
@@ -135,7 +174,7 @@ pub(crate) fn tsa_into(
         }
         let u0 = t0 * sample_rate_hz;
         let du = (t1 - t0) * sample_rate_hz / l as f64;
-        resample_revolution(x, u0, du, rev);
+        resample_revolution(x, table, u0, du, rev);
         // A NaN or infinity anywhere in the revolution makes its sum non-finite.
         if lane_sum_by(rev, |v| v).is_finite() {
             for (o, r) in out.iter_mut().zip(rev.iter()) {
@@ -199,7 +238,16 @@ pub fn tsa(
     check_pulses(pulse_times_s)?;
     let mut signal = vec![0.0; points_per_rev];
     let mut rev = vec![0.0; points_per_rev];
-    let (used, skipped) = tsa_into(x, sample_rate_hz, pulse_times_s, &mut signal, &mut rev);
+    let mut table = KeysTable::default();
+    table.build(x);
+    let (used, skipped) = tsa_into(
+        x,
+        &table,
+        sample_rate_hz,
+        pulse_times_s,
+        &mut signal,
+        &mut rev,
+    );
     if used == 0 {
         return Err(FeatureError::NoRevolution {
             samples: x.len(),
