@@ -40,6 +40,8 @@ const CLASSES: &[&str] = &[
 /// Findings, in table order.
 const FINDINGS: &[Finding] = &[
     Finding::Healthy,
+    Finding::RootCrack,
+    Finding::Spall,
     Finding::CrackOrSpall,
     Finding::BrokenTooth,
     Finding::ModificationDeviation,

@@ -238,6 +238,12 @@ feature_row! {
     residual_variance_gear: Option<f64>,
     /// Variance of the gear difference signal (units²).
     difference_variance_gear: Option<f64>,
+    /// Reach of the pinion difference signal's strongest event into the neighbouring tooth
+    /// pitches ([`crate::features::event_spread`]): about 0.3 for a root crack, below 0.15
+    /// for a spall.
+    event_spread: Option<f64>,
+    /// The same on the gear shaft.
+    event_spread_gear: Option<f64>,
 }
 
 /// Settings of an [`Extractor`]; [`ExtractorConfig::for_window`] gives the defaults.
@@ -681,6 +687,7 @@ impl Extractor {
             f.energy_ratio = fin(m.energy_ratio);
             f.residual_variance = fin(m.residual.variance);
             f.difference_variance = fin(m.difference.variance);
+            f.event_spread = m.event_spread;
             f.na4 = run
                 .pinion_residual
                 .update(m.residual.variance, m.residual.m4);
@@ -718,6 +725,7 @@ impl Extractor {
                 f.energy_ratio_gear = fin(m.energy_ratio);
                 f.residual_variance_gear = fin(m.residual.variance);
                 f.difference_variance_gear = fin(m.difference.variance);
+                f.event_spread_gear = m.event_spread;
                 f.na4_gear = run.gear_residual.update(m.residual.variance, m.residual.m4);
                 f.nb4_gear = m
                     .envelope

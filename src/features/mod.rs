@@ -27,7 +27,7 @@ pub use kinematics::{
 pub use time::{EvenMoments, TimeStats, even_moments, time_stats};
 pub use tsa::{
     GearSignals, MIN_POINTS_PER_REV, OrderSpec, ShaftMetrics, Tsa, derived_pulse_times,
-    gear_signals, shaft_metrics, tsa,
+    event_spread, gear_signals, shaft_metrics, tsa,
 };
 
 use crate::spectrum::SpectrumError;

@@ -367,6 +367,9 @@ pub struct ShaftMetrics {
     pub sideband_index: [Option<f64>; 3],
     /// Sideband level factor per mesh harmonic.
     pub sideband_level_factor: [Option<f64>; 3],
+    /// Extent of the strongest event of the difference signal ([`event_spread`]); `None`
+    /// without a mesh order.
+    pub event_spread: Option<f64>,
 }
 
 /// Buffers reused between calls of [`shaft_metrics_with`].
@@ -582,5 +585,69 @@ pub(crate) fn shaft_metrics_with(
         mesh_amplitude,
         sideband_index,
         sideband_level_factor,
+        event_spread: spec
+            .mesh_order
+            .and_then(|z| event_spread(&work.difference, z)),
     }
+}
+
+/// How far the strongest event of a difference signal `d` (one revolution of a gear with `z`
+/// teeth, `L` points) reaches beyond one tooth pitch: `max(E_-1 - b, E_+1 - b, 0) / (E_0 - b)`.
+///
+/// The energy `d^2` is smoothed over an eighth of a pitch (`P = L / z` points, boxcar,
+/// circular) to find the event centre `c`; the revolution is cut into `z` pitch windows with
+/// window 0 centred on `c`; `E_k` is the energy of window `k`, and `b` the median window energy
+/// (the background a local fault, one or two windows wide, leaves untouched).
+///
+/// A root crack weakens its tooth over the whole engagement (the contact ratio, about 1.6
+/// pitches), so the stiffness changes at both ends and the difference signal has a second event
+/// in a neighbouring pitch (0.30 to 0.36 on simulated 2 to 6 mm cracks of the seed pair); a
+/// spall only weakens contact where it crosses the spall, one event (0.05 to 0.14 on 20 x 2 and
+/// 40 x 3 mm spalls). When the fault is weak against the background the measure tends to the
+/// background's own value (about 0.8 for a healthy pair) and says nothing. `None` when `L < 2 z`
+/// or the main window holds no energy above the background.
+pub fn event_spread(d: &[f64], z: usize) -> Option<f64> {
+    let l = d.len();
+    if z < 3 || l < 2 * z {
+        return None;
+    }
+    let p = l as f64 / z as f64;
+    let w = ((p / 8.0).round() as usize).max(1);
+    // Circular running mean of d^2 over w points, centred.
+    let e: Vec<f64> = d.iter().map(|x| x * x).collect();
+    let half = w / 2;
+    let mut sum: f64 = (0..w).map(|j| e[(j + l - half) % l]).sum();
+    let mut best = (f64::NEG_INFINITY, 0usize);
+    for i in 0..l {
+        if sum > best.0 {
+            best = (sum, i);
+        }
+        // Slide the window [i - half, i - half + w) one step.
+        sum += e[(i + w - half) % l] - e[(i + l - half) % l];
+    }
+    let c = best.1 as f64;
+    let mut windows = vec![0.0; z];
+    for (i, &ei) in e.iter().enumerate() {
+        let mut pos = i as f64 - c;
+        if pos > l as f64 / 2.0 {
+            pos -= l as f64;
+        } else if pos <= -(l as f64) / 2.0 {
+            pos += l as f64;
+        }
+        let k = ((pos + p / 2.0) / p).floor() as i64;
+        windows[k.rem_euclid(z as i64) as usize] += ei;
+    }
+    let mut sorted = windows.clone();
+    sorted.sort_by(f64::total_cmp);
+    let b = if z % 2 == 1 {
+        sorted[z / 2]
+    } else {
+        0.5 * (sorted[z / 2 - 1] + sorted[z / 2])
+    };
+    let main = windows[0] - b;
+    if !(main.is_finite() && main > 0.0) {
+        return None;
+    }
+    let next = (windows[1] - b).max(windows[z - 1] - b).max(0.0);
+    Some(next / main)
 }

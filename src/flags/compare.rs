@@ -51,6 +51,10 @@ pub const MONITORED: &[&str] = &[
     "envelope_amplitude_gear_o1",
 ];
 
+/// Features the diagnosis reads by value (their healthy value says nothing about a fault's
+/// kind, so they are not judged against the baseline).
+pub const SHAPE_FEATURES: &[&str] = &["event_spread", "event_spread_gear"];
+
 /// Settings of a comparison.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareOptions {
@@ -130,6 +134,9 @@ pub struct ChannelVerdict {
     /// Median deviation of each monitored feature over the judged windows, with the median
     /// value and the baseline median (None: no window had it).
     pub typical: Vec<FeatureDeviation>,
+    /// Median over the run's windows of the shape features ([`SHAPE_FEATURES`]) the diagnosis
+    /// reads as values, not as deviations.
+    pub shape: std::collections::BTreeMap<String, f64>,
     /// Persistence actually used (`k` lowered to the window count for short runs).
     pub persistence: Persistence,
     /// The diagnosis.
@@ -236,11 +243,21 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
                 persistent_level: Level::Ok,
             });
         }
+        let mut shape = std::collections::BTreeMap::new();
+        for name in SHAPE_FEATURES {
+            if let Some(c) = set.index(name) {
+                let v: Vec<f64> = run.iter().map(|&i| set.records[i].values[c]).collect();
+                if let Some(m) = median(&v) {
+                    shape.insert(name.to_string(), m);
+                }
+            }
+        }
         let channel = judge_channel(
             first.file.clone(),
             first.channel.clone(),
             first.unit.clone(),
             windows,
+            shape,
             baseline,
             options,
         );
@@ -289,6 +306,7 @@ fn judge_channel(
     channel: String,
     unit: String,
     mut windows: Vec<WindowVerdict>,
+    shape: std::collections::BTreeMap<String, f64>,
     baseline: &Baseline,
     options: &CompareOptions,
 ) -> ChannelVerdict {
@@ -384,6 +402,7 @@ fn judge_channel(
         status,
         score: if analysed { best } else { 0.0 },
         typical,
+        shape,
         persistence,
         diagnosis: Diagnosis::default(),
     };

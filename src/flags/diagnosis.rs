@@ -15,6 +15,11 @@
 //!   at the shaft frequency (`envelope_amplitude_o1`) rises to the danger level, which cracks
 //!   and spalls of the labelled sets never reach. This is checked before the modification
 //!   rule: a broken tooth also raises the energy ratio far above FM4.
+//! * **Root crack** against **spall**: a crack weakens its tooth over the whole engagement, so
+//!   the strongest event of the difference signal reaches into the neighbouring tooth pitch
+//!   (`event_spread` from [`CRACK_SPREAD`]); a spall weakens it only where the contact crosses
+//!   the spall (below). A value above [`BACKGROUND_SPREAD`] is the healthy background's and
+//!   leaves the kind undecided.
 //! * **Modification deviation** (shift or relief differing from design): the tooth-mesh
 //!   excitation changes on every tooth alike, so the mesh harmonics, RMS, crest factor or FM0
 //!   move, and the non-mesh (difference) energy relative to the regular signal changes far more
@@ -32,6 +37,15 @@ use crate::baseline::Baseline;
 /// sets, 0.3 to 4.2 for cracks, spalls and broken teeth.
 pub const MODIFICATION_RATIO: f64 = 8.0;
 
+/// `event_spread` at and above which a local fault reads as a root crack, below which as a
+/// spall: simulated 2 to 6 mm cracks give 0.28 to 0.33, spalls of 10 x 1 to 40 x 3 mm 0.06 to
+/// 0.18 (seed 000 pair, 1500 rpm).
+pub const CRACK_SPREAD: f64 = 0.23;
+
+/// `event_spread` above which the measure is the background's, not the fault's (a weak fault
+/// against the healthy difference signal): crack or spall is then not decided.
+pub const BACKGROUND_SPREAD: f64 = 0.6;
+
 /// What a pattern is consistent with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -39,6 +53,10 @@ pub enum Finding {
     /// Within the baseline.
     #[default]
     Healthy,
+    /// A root crack.
+    RootCrack,
+    /// A spall.
+    Spall,
     /// A local tooth fault whose kind the indicators do not separate further (crack or spall).
     CrackOrSpall,
     /// A broken tooth.
@@ -56,6 +74,8 @@ impl Finding {
     pub fn name(self) -> &'static str {
         match self {
             Finding::Healthy => "healthy",
+            Finding::RootCrack => "root_crack",
+            Finding::Spall => "spall",
             Finding::CrackOrSpall => "local_fault",
             Finding::BrokenTooth => "broken_tooth",
             Finding::ModificationDeviation => "modification_deviation",
@@ -253,12 +273,37 @@ pub fn diagnose_channel(
                 ),
             )
         } else {
-            (
-                Finding::CrackOrSpall,
-                format!(
-                    "a local tooth fault on the {gear}, a root crack or a spall (these indicators do not tell the two apart); the envelope line at the shaft frequency (z = {env:+.1}) is below the broken-tooth level"
+            let key = if pinion {
+                "event_spread"
+            } else {
+                "event_spread_gear"
+            };
+            match c.shape.get(key).copied().filter(|s| s.is_finite()) {
+                Some(s) if s < CRACK_SPREAD => {
+                    evidence.push(format!(
+                        "the event of the {gear}'s difference signal stays within one tooth pitch ({key} {}, below {CRACK_SPREAD}): the tooth is weakened where the contact crosses one spot of the flank",
+                        num(s)
+                    ));
+                    (Finding::Spall, format!("a spall on a tooth of the {gear}"))
+                }
+                Some(s) if s < BACKGROUND_SPREAD => {
+                    evidence.push(format!(
+                        "the event of the {gear}'s difference signal reaches into the neighbouring tooth pitch ({key} {}, from {CRACK_SPREAD}): the tooth is weakened over its whole engagement",
+                        num(s)
+                    ));
+                    (
+                        Finding::RootCrack,
+                        format!("a root crack on a tooth of the {gear}"),
+                    )
+                }
+                other => (
+                    Finding::CrackOrSpall,
+                    format!(
+                        "a local tooth fault on the {gear}, a root crack or a spall: the event is too weak against the healthy background to tell which ({key} {})",
+                        other.map_or("n/a".into(), num)
+                    ),
                 ),
-            )
+            }
         };
         return Diagnosis {
             finding,

@@ -192,3 +192,35 @@ fn a_log_that_cannot_be_judged_is_never_ok() {
         );
     }
 }
+
+#[test]
+fn event_spread_measures_the_reach_into_the_next_pitch() {
+    use gearcm::features::event_spread;
+    // L = 220 points, z = 22: pitch P = 10 points; the smoothing window round(P/8) = 1 point
+    // leaves d^2 as it is. Three unit samples at 100..=102 (energy 3, centre at the first
+    // maximum, 100; window 0 spans 95..=104) and one sample of 1 at 110 (window 1, 105..=114):
+    // the other 20 windows are empty, so the median background is 0 and the spread 1/3.
+    let mut d = vec![0.0; 220];
+    d[100] = 1.0;
+    d[101] = 1.0;
+    d[102] = 1.0;
+    d[110] = 1.0;
+    assert!((event_spread(&d, 22).unwrap() - 1.0 / 3.0).abs() < 1e-12);
+    // The same reach before the event (window -1, 85..=94).
+    d[110] = 0.0;
+    d[90] = 0.5;
+    assert!((event_spread(&d, 22).unwrap() - 0.25 / 3.0).abs() < 1e-12);
+    // One event within one pitch: 0. No energy: None.
+    d[90] = 0.0;
+    assert_eq!(event_spread(&d, 22), Some(0.0));
+    assert_eq!(event_spread(&[0.0; 220], 22), None);
+    // A uniform background b per window is removed: adding 0.1 to every sample adds the same
+    // energy to each window except where the events sit; here every sample of a quiet window
+    // has energy 0.01 (window energy 0.1), window 0 holds 3 x 1.21 + 7 x 0.01 = 3.7.
+    let mut e = vec![0.1; 220];
+    for i in 100..=102 {
+        e[i] = 1.1;
+    }
+    let got = event_spread(&e, 22).unwrap();
+    assert!(got.abs() < 1e-12, "{got}");
+}

@@ -152,7 +152,7 @@ fn baseline_compare_and_report_end_to_end() {
         let file = l["file"].as_str().unwrap();
         if file.ends_with("crack.mcap") {
             assert_ne!(l["status"], "ok", "{l}");
-            assert_eq!(l["finding"], "local_fault", "{l}");
+            assert_eq!(l["finding"], "root_crack", "{l}");
             assert_eq!(l["gear"], "pinion", "{l}");
         } else {
             assert_eq!(l["status"], "ok", "{l}");
@@ -304,9 +304,9 @@ fn demo_runs_the_whole_pipeline_and_tells_the_classes_apart() {
     // first being the as-designed pair.
     let expect = [
         ("check-faults/log-0000.mcap", "healthy"),
-        ("check-faults/log-0001.mcap", "local_fault"),
-        ("check-faults/log-0002.mcap", "local_fault"),
-        ("check-faults/log-0003.mcap", "local_fault"),
+        ("check-faults/log-0001.mcap", "root_crack"),
+        ("check-faults/log-0002.mcap", "root_crack"),
+        ("check-faults/log-0003.mcap", "spall"),
         ("check-faults/log-0004.mcap", "broken_tooth"),
         ("check-mods/log-0000.mcap", "healthy"),
         ("check-mods/log-0001.mcap", "modification_deviation"),
@@ -339,12 +339,12 @@ fn detection_study_meets_the_acceptance_rates() {
     let deep = j["deep_crack_flagged_rate"].as_f64().unwrap();
     assert!(healthy <= 0.02, "healthy flagged {healthy}");
     assert!(deep >= 0.95, "deep cracks flagged {deep}");
-    // Local faults and modification deviations are told apart: each class
+    // Cracks, spalls and modification deviations are told apart: each class
     // gets its own finding in at least 85 % of its logs (a bound of ours on the confusion
     // table, not the issue's; spalls reach 17 of 20 in the run the README quotes).
     for (class, finding) in [
-        ("crack >= half range", "local_fault"),
-        ("spall", "local_fault"),
+        ("crack >= half range", "root_crack"),
+        ("spall", "spall"),
         ("modification", "modification_deviation"),
     ] {
         let c = j["classes"]
