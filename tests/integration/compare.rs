@@ -218,9 +218,7 @@ fn event_spread_measures_the_reach_into_the_next_pitch() {
     // energy to each window except where the events sit; here every sample of a quiet window
     // has energy 0.01 (window energy 0.1), window 0 holds 3 x 1.21 + 7 x 0.01 = 3.7.
     let mut e = vec![0.1; 220];
-    for i in 100..=102 {
-        e[i] = 1.1;
-    }
+    e[100..=102].fill(1.1);
     let got = event_spread(&e, 22).unwrap();
     assert!(got.abs() < 1e-12, "{got}");
 }

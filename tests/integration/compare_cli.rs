@@ -113,7 +113,7 @@ fn baseline_compare_and_report_end_to_end() {
     let b: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&baseline).unwrap()).unwrap();
     assert_eq!(b["gear"]["pinion_teeth"], 22);
-    assert!(b["bins"].as_array().unwrap().len() >= 1);
+    assert!(!b["bins"].as_array().unwrap().is_empty());
 
     // The healthy table against itself: nothing flagged; the crack log: flagged, with a
     // diagnosis naming the pinion; --fail-on alert -> exit 1.
