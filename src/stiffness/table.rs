@@ -104,8 +104,16 @@ impl MeshTable {
 
     /// Linear interpolation of the table at pinion angle `theta_p` (rad, unwrapped).
     pub fn at(&self, pinion_angle_rad: f64) -> TableRow {
-        let phase = pinion_angle_rad.rem_euclid(self.period_rad) / self.step_rad;
-        let i = (phase.floor() as usize).min(self.rows.len() - 1);
+        // The simulator reduces its angle to [0, period) already; `rem_euclid` returns such an
+        // angle unchanged, so skipping it there gives the same bits.
+        let reduced = if (0.0..self.period_rad).contains(&pinion_angle_rad) {
+            pinion_angle_rad
+        } else {
+            pinion_angle_rad.rem_euclid(self.period_rad)
+        };
+        let phase = reduced / self.step_rad;
+        // `phase >= 0`, so truncation is the floor.
+        let i = (phase as usize).min(self.rows.len() - 1);
         let f = phase - i as f64;
         let (a, b) = (&self.rows[i], &self.rows[(i + 1) % self.rows.len()]);
         // Contacts are taken from the nearer row (they jump when a pair enters or leaves).
