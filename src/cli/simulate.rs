@@ -172,7 +172,15 @@ fn prepare(input: &RunInput) -> CliResult<Prepared> {
     let (pair, warnings) = PairGeometry::new(input.spec.clone())
         .with_context(|| format!("{at}: gear_file = \"{}\"", f.gear_file))?;
     for w in &warnings {
-        tracing::warn!(code = w.code, "{at}: {}", w.message);
+        // A sweep runs the same geometry many times: each warning is said once per process.
+        let text = format!("{at}: {}", w.message);
+        if WARNED
+            .lock()
+            .map(|mut seen| seen.insert(text.clone()))
+            .unwrap_or(true)
+        {
+            tracing::warn!(code = w.code, "{text}");
+        }
     }
     let r_bp = pair.pinion.base_radius_m;
     let r_bg = pair.gear.base_radius_m;
@@ -277,6 +285,10 @@ fn tacho_train(block: &Block, out: &mut Vec<f64>) {
         }
     }));
 }
+
+/// Geometry warnings already said (text), so a sweep of many runs says each once.
+static WARNED: std::sync::Mutex<std::collections::BTreeSet<String>> =
+    std::sync::Mutex::new(std::collections::BTreeSet::new());
 
 /// Checks and runs `input`, writing the log to `out` (atomically). Nothing is written when a
 /// check fails.
