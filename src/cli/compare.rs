@@ -149,8 +149,22 @@ pub(crate) fn compare_inputs(
             }
         }
     }
-    let mut files_with_rows: Vec<String> = Vec::new();
     let mut plots = Vec::new();
+    if let (Some(g), Some(b)) = (&input.gear, &baseline.gear) {
+        let id = super::baseline::identity(g)?;
+        if (id.pinion_teeth, id.gear_teeth) != (b.pinion_teeth, b.gear_teeth) {
+            bail!(
+                "--gear {}: {} has {}/{} teeth, the baseline is for {} with {}/{}: build a baseline of this pair",
+                g.display(),
+                id.name,
+                id.pinion_teeth,
+                id.gear_teeth,
+                b.name,
+                b.pinion_teeth,
+                b.gear_teeth
+            );
+        }
+    }
     if !logs.is_empty() {
         let logs: Vec<PathBuf> = logs.into_iter().cloned().collect();
         if input.sample_rate_hz.is_none()
@@ -163,12 +177,35 @@ pub(crate) fn compare_inputs(
         }
         let settings = super::features::settings(input, &logs)?;
         let Extracted {
-            rows,
+            mut rows,
             plots: p,
             failed: f,
             files,
         } = extract(&logs, &settings, quiet);
         plots = p;
+        // A log of another gear pair (by its metadata) is not judged against this baseline.
+        if let Some(b) = &baseline.gear {
+            for summary in &files {
+                let teeth = (
+                    summary["pinion_teeth"].as_u64(),
+                    summary["gear_teeth"].as_u64(),
+                );
+                if let (Some(zp), Some(zg)) = teeth
+                    && summary["rows"].as_u64() != Some(0)
+                    && (zp, zg) != (u64::from(b.pinion_teeth), u64::from(b.gear_teeth))
+                    && let Some(name) = summary["file"].as_str()
+                {
+                    failed.push((
+                        name.to_string(),
+                        format!(
+                            "the log's gear pair has {zp}/{zg} teeth, the baseline's ({}) {}/{}",
+                            b.name, b.pinion_teeth, b.gear_teeth
+                        ),
+                    ));
+                    rows.retain(|r| r.file != name);
+                }
+            }
+        }
         for (p, e) in f {
             failed.push((p.display().to_string(), e));
         }
@@ -182,7 +219,6 @@ pub(crate) fn compare_inputs(
                 ));
             }
         }
-        files_with_rows.extend(rows.iter().map(|r| r.file.clone()));
         if !rows.is_empty() {
             let table = feature_table(&rows);
             merge(

@@ -255,6 +255,20 @@ fn bad_baselines_and_tables_are_errors_naming_the_file() {
         err.contains("not-features.csv") && err.contains("`file`"),
         "{err}"
     );
+    // A baseline of another gear pair: the 19/48 pair against the seed pair's baseline.
+    let o = run(&[
+        "compare",
+        s(&crack),
+        "--gear",
+        "datasets/gears/spur-19-48.toml",
+        "--baseline",
+        s(&baseline),
+        "--out",
+        s(&tmp("f2.csv")),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("19/48") && err.contains("22/133"), "{err}");
     // No input at all.
     let o = run(&["baseline", "--out", s(&tmp("b3.json"))]);
     assert_eq!(o.status.code(), Some(2));
