@@ -351,11 +351,10 @@ pub fn diagnose_channel(
 /// other flagged channels agree.
 pub fn diagnose_log(log: &LogVerdict) -> Diagnosis {
     let analysed: Vec<&ChannelVerdict> = log.channels.iter().filter(|c| c.analysed).collect();
-    let Some(worst) = analysed.iter().max_by(|a, b| {
-        (a.status, a.score)
-            .partial_cmp(&(b.status, b.score))
-            .unwrap()
-    }) else {
+    let Some(worst) = analysed
+        .iter()
+        .max_by(|a, b| a.status.cmp(&b.status).then(a.score.total_cmp(&b.score)))
+    else {
         let reasons: Vec<String> = log
             .channels
             .iter()
