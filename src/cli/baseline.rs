@@ -212,6 +212,14 @@ fn model_baseline(
     }
     let loaded = load_scenario(scenario)?;
     let dir = tempdir_near(&args.out)?;
+    // Removes the simulated logs however this function ends.
+    struct Cleanup(PathBuf);
+    impl Drop for Cleanup {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+    let _cleanup = Cleanup(dir.clone());
     let mut paths = Vec::new();
     let base_seed = loaded.file.signal.seed;
     for i in 0..args.runs {
@@ -250,7 +258,6 @@ fn model_baseline(
         &paths,
     )?;
     let Extracted { rows, failed, .. } = extract(&paths, &settings, quiet);
-    let _ = std::fs::remove_dir_all(&dir);
     if let Some((p, e)) = failed.first() {
         bail!("{}: {e}", p.display());
     }
