@@ -48,12 +48,14 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use ::mcap::records::{MessageHeader, Metadata};
-use ::mcap::{Compression, WriteOptions, Writer};
+use ::mcap::Writer;
+use ::mcap::records::MessageHeader;
 use serde_json::{Map, Value, json};
 use thiserror::Error;
 
-use super::{LogMetadata, METADATA_NAME, McapError, RESERVED_METADATA_KEYS, vibration_topic};
+use super::{
+    LogMetadata, McapError, RESERVED_METADATA_KEYS, create_mcap, gearcm_record, vibration_topic,
+};
 use crate::features::{Column, WindowFeatures};
 use crate::flags::{Level, Thresholds};
 use crate::io::atomic::AtomicFile;
@@ -390,33 +392,17 @@ impl AnalysisWriter {
                 reserved: &RESERVED_METADATA_KEYS,
             });
         }
-        let file = AtomicFile::create(&path).map_err(McapError::from)?;
-        let write_err = |source| McapError::Write {
-            path: path.clone(),
-            source,
-        };
-        let mut writer = WriteOptions::new()
-            .compression(Some(Compression::Lz4))
-            .library(format!(
-                "gearcm/{} {}",
-                crate::VERSION,
-                ::mcap::LIBRARY_IDENTIFIER
-            ))
-            .create(file)
-            .map_err(write_err)?;
-        let mut record = metadata.extra.clone();
-        record.insert("label".into(), metadata.label.clone());
-        record.insert("seed".into(), metadata.seed.to_string());
-        record.insert("gear".into(), metadata.gear.clone());
-        record.insert("gearcm_version".into(), metadata.gearcm_version.clone());
-        record.insert("start_time_ns".into(), start_time_ns.to_string());
-        record.insert(KIND_METADATA_KEY.into(), ANALYSIS_KIND.into());
+        let (mut writer, _) = create_mcap(&path)?;
+        let mut record = gearcm_record(metadata, start_time_ns);
+        record
+            .metadata
+            .insert(KIND_METADATA_KEY.into(), ANALYSIS_KIND.into());
         writer
-            .write_metadata(&Metadata {
-                name: METADATA_NAME.to_string(),
-                metadata: record,
-            })
-            .map_err(write_err)?;
+            .write_metadata(&record)
+            .map_err(|source| McapError::Write {
+                path: path.clone(),
+                source,
+            })?;
         Ok(Self {
             writer: Some(writer),
             path,

@@ -41,7 +41,7 @@ pub mod schema;
 mod writer;
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
@@ -50,7 +50,7 @@ pub use reader::{Block, Blocks, ChannelInfo, LogReader};
 pub use schema::{SCHEMA_NAME, VibrationBlock};
 pub use writer::{ChannelHandle, ChannelSummary, LogSummary, LogWriter, LogWriterOptions};
 
-use crate::io::atomic::AtomicError;
+use crate::io::atomic::{AtomicError, AtomicFile};
 
 /// Smallest number of samples in one message, from the public interface.
 pub const MIN_BLOCK_LEN: usize = 1024;
@@ -484,5 +484,43 @@ impl McapError {
     /// Every other error ends the iteration.
     pub fn is_discontinuity(&self) -> bool {
         matches!(self, Self::Gap { .. } | Self::Overlap { .. })
+    }
+}
+
+/// An lz4-chunked MCAP writer on a temporary file beside `path` (renamed onto `path` when the
+/// [`AtomicFile`] is committed), with gearcm's library string; also the temporary path.
+pub(crate) fn create_mcap(path: &Path) -> Result<(::mcap::Writer<AtomicFile>, PathBuf), McapError> {
+    let file = AtomicFile::create(path)?;
+    let temp_path = file.temp_path().to_path_buf();
+    let writer = ::mcap::WriteOptions::new()
+        .compression(Some(::mcap::Compression::Lz4))
+        .library(format!(
+            "gearcm/{} {}",
+            crate::VERSION,
+            ::mcap::LIBRARY_IDENTIFIER
+        ))
+        .create(file)
+        .map_err(|source| McapError::Write {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    Ok((writer, temp_path))
+}
+
+/// The `gearcm` metadata record: the caller's extra keys, then `label`, `seed`, `gear`,
+/// `gearcm_version` and `start_time_ns`.
+pub(crate) fn gearcm_record(
+    metadata: &LogMetadata,
+    start_time_ns: u64,
+) -> ::mcap::records::Metadata {
+    let mut record = metadata.extra.clone();
+    record.insert("label".into(), metadata.label.clone());
+    record.insert("seed".into(), metadata.seed.to_string());
+    record.insert("gear".into(), metadata.gear.clone());
+    record.insert("gearcm_version".into(), metadata.gearcm_version.clone());
+    record.insert("start_time_ns".into(), start_time_ns.to_string());
+    ::mcap::records::Metadata {
+        name: METADATA_NAME.to_string(),
+        metadata: record,
     }
 }

@@ -3,14 +3,14 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use ::mcap::Writer;
 use ::mcap::records::{MessageHeader, Metadata};
-use ::mcap::{Compression, WriteOptions, Writer};
 use prost::Message as _;
 
 use super::schema::{self, MESSAGE_ENCODING, SCHEMA_ENCODING, SCHEMA_NAME, VibrationBlock};
 use super::{
     DEFAULT_BLOCK_LEN, LogMetadata, MAX_BLOCK_LEN, METADATA_NAME, MIN_BLOCK_LEN, McapError,
-    RESERVED_METADATA_KEYS, Sample, sample_time_ns,
+    RESERVED_METADATA_KEYS, Sample, create_mcap, gearcm_record, sample_time_ns,
 };
 use crate::io::atomic::AtomicFile;
 
@@ -169,36 +169,17 @@ impl LogWriter {
                 reserved: &RESERVED_METADATA_KEYS,
             });
         }
-        let file = AtomicFile::create(&path)?;
-        let temp_path = file.temp_path().to_path_buf();
+        let (mut writer, temp_path) = create_mcap(&path)?;
         let write_err = |source| McapError::Write {
             path: path.clone(),
             source,
         };
-        let mut writer = WriteOptions::new()
-            .compression(Some(Compression::Lz4))
-            .library(format!(
-                "gearcm/{} {}",
-                crate::VERSION,
-                ::mcap::LIBRARY_IDENTIFIER
-            ))
-            .create(file)
-            .map_err(write_err)?;
         let schema_id = writer
             .add_schema(SCHEMA_NAME, SCHEMA_ENCODING, &schema::schema_data())
             .map_err(write_err)?;
 
-        let mut record = metadata.extra.clone();
-        record.insert("label".into(), metadata.label.clone());
-        record.insert("seed".into(), metadata.seed.to_string());
-        record.insert("gear".into(), metadata.gear.clone());
-        record.insert("gearcm_version".into(), metadata.gearcm_version.clone());
-        record.insert("start_time_ns".into(), options.start_time_ns.to_string());
         writer
-            .write_metadata(&Metadata {
-                name: METADATA_NAME.to_string(),
-                metadata: record,
-            })
+            .write_metadata(&gearcm_record(metadata, options.start_time_ns))
             .map_err(write_err)?;
 
         Ok(Self {
