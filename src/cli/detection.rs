@@ -56,8 +56,18 @@ struct Set {
     body: String,
 }
 
-/// Runs the study; `scale` multiplies the number of test logs (1: 100 healthy, 40 deep cracks).
-pub(crate) fn run(scenario: &Path, out: &Path, scale: f64, json_out: bool) -> CliResult<i32> {
+/// Runs the study with a fleet of `fleet_logs` healthy logs; `scale` multiplies the number of
+/// test logs (1: 100 healthy, 40 deep cracks).
+pub(crate) fn run(
+    scenario: &Path,
+    out: &Path,
+    scale: f64,
+    fleet_logs: u32,
+    json_out: bool,
+) -> CliResult<i32> {
+    if fleet_logs < 2 {
+        bail!("--fleet-logs {fleet_logs}: the baseline fleet needs at least 2 logs");
+    }
     if !(scale.is_finite() && scale > 0.0 && scale <= 10.0) {
         bail!("--scale {scale}: give a factor between 0 and 10 (1: 100 healthy test logs)");
     }
@@ -76,7 +86,7 @@ pub(crate) fn run(scenario: &Path, out: &Path, scale: f64, json_out: bool) -> Cl
     let fleet = Set {
         class: "fleet",
         name: "fleet".into(),
-        body: format!("seed = 10000\n[random]\ndraws = 32\n{op}"),
+        body: format!("seed = 10000\n[random]\ndraws = {fleet_logs}\n{op}"),
     };
     let sets = vec![
         Set {

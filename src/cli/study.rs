@@ -36,6 +36,9 @@ pub struct Args {
     /// `detection`: factor on the number of test logs (1: 100 healthy, 40 deep cracks, ...).
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
+    /// `detection`: healthy logs the baseline is built from.
+    #[arg(long, default_value_t = 32)]
+    pub fleet_logs: u32,
 }
 
 /// Available studies.
@@ -171,7 +174,13 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         Study::Iso => return iso_panel(args, json_out),
         Study::Dynamics => return dynamics_table(args, json_out),
         Study::Detection => {
-            return super::detection::run(&args.scenario, &args.out, args.scale, json_out);
+            return super::detection::run(
+                &args.scenario,
+                &args.out,
+                args.scale,
+                args.fleet_logs,
+                json_out,
+            );
         }
         Study::Shift => {}
     }

@@ -239,8 +239,8 @@ feature_row! {
     /// Variance of the gear difference signal (units²).
     difference_variance_gear: Option<f64>,
     /// Reach of the pinion difference signal's strongest event into the neighbouring tooth
-    /// pitches ([`crate::features::event_spread`]): about 0.3 for a root crack, below 0.15
-    /// for a spall.
+    /// pitches ([`crate::features::event_spread`]): 0.28 to 0.33 for simulated root cracks,
+    /// 0.06 to 0.18 for spalls.
     event_spread: Option<f64>,
     /// The same on the gear shaft.
     event_spread_gear: Option<f64>,

@@ -601,9 +601,10 @@ pub(crate) fn shaft_metrics_with(
 ///
 /// A root crack weakens its tooth over the whole engagement (the contact ratio, about 1.6
 /// pitches), so the stiffness changes at both ends and the difference signal has a second event
-/// in a neighbouring pitch (0.30 to 0.36 on simulated 2 to 6 mm cracks of the seed pair); a
-/// spall only weakens contact where it crosses the spall, one event (0.05 to 0.14 on 20 x 2 and
-/// 40 x 3 mm spalls). When the fault is weak against the background the measure tends to the
+/// in a neighbouring pitch; a spall only weakens contact where it crosses the spall, one event.
+/// On the logs of `datasets/sweeps/crack-spall-spread.toml` (seed pair, 1500 rpm, 1 s windows,
+/// per-log medians): 0.28 to 0.33 for 2 to 6 mm cracks, 0.06 to 0.18 for 10 x 1 to 40 x 3 mm
+/// spalls, 0.002 healthy. When the fault is weak against the background the measure tends to the
 /// background's own value (about 0.8 for a healthy pair) and says nothing. `None` when `L < 2 z`
 /// or the main window holds no energy above the background.
 pub fn event_spread(d: &[f64], z: usize) -> Option<f64> {

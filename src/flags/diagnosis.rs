@@ -38,8 +38,9 @@ use crate::baseline::Baseline;
 pub const MODIFICATION_RATIO: f64 = 8.0;
 
 /// `event_spread` at and above which a local fault reads as a root crack, below which as a
-/// spall: simulated 2 to 6 mm cracks give 0.28 to 0.33, spalls of 10 x 1 to 40 x 3 mm 0.06 to
-/// 0.18 (seed 000 pair, 1500 rpm).
+/// spall: midway between the simulated 2 to 6 mm cracks (per-log medians 0.28 to 0.33) and the
+/// 10 x 1 to 40 x 3 mm spalls (0.06 to 0.18) of `datasets/sweeps/crack-spall-spread.toml`
+/// (seed 000 pair, 1500 rpm, one seed; the commands are in that file).
 pub const CRACK_SPREAD: f64 = 0.23;
 
 /// `event_spread` above which the measure is the background's, not the fault's (a weak fault
