@@ -16,7 +16,7 @@ use crate::report::{
 };
 
 use super::baseline::read_baseline;
-use super::compare::{Compared, compare_inputs, options as compare_options};
+use super::compare::{Compared, compare_inputs};
 use super::features::{ChannelPlot, InputArgs};
 use super::{CliResult, print_json};
 
@@ -373,18 +373,7 @@ pub(crate) fn write_report(data: &ReportData, out: &Path) -> CliResult<PathBuf> 
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let a = &args.compare;
     let baseline = read_baseline(&a.baseline)?;
-    let options = compare_options(&super::compare::Args {
-        inputs: a.inputs.clone(),
-        baseline: a.baseline.clone(),
-        out: args.out.clone(),
-        fail_on: None,
-        alert_z: crate::flags::Thresholds::default().alert,
-        danger_z: crate::flags::Thresholds::default().danger,
-        persist_k: crate::flags::Persistence::default().k,
-        persist_n: crate::flags::Persistence::default().n,
-        input: a.input.clone(),
-        mcap_dir: None,
-    })?;
+    let options = CompareOptions::default();
     let compared = compare_inputs(&a.inputs, &a.input, &baseline, options, json_out)?;
     let note = format!(
         "{} input(s) compared with {}; every simulated log says its seed and scenario in its metadata.",
