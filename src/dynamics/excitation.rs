@@ -99,6 +99,14 @@ pub trait MeshExcitation {
     fn exact_period_rad(&self) -> Option<f64> {
         None
     }
+
+    /// The table behind [`MeshExcitation::at`], when the excitation is exactly a
+    /// [`crate::stiffness::MeshTable`] (`at` is then the table's linear interpolation). The
+    /// simulator copies its rows once, with the friction terms of each row worked out, and looks
+    /// them up without going through `at`. `None` (the default) for any other excitation.
+    fn as_table(&self) -> Option<&crate::stiffness::MeshTable> {
+        None
+    }
 }
 
 impl<T: MeshExcitation + ?Sized> MeshExcitation for &T {
@@ -117,6 +125,9 @@ impl<T: MeshExcitation + ?Sized> MeshExcitation for &T {
     }
     fn exact_period_rad(&self) -> Option<f64> {
         (**self).exact_period_rad()
+    }
+    fn as_table(&self) -> Option<&crate::stiffness::MeshTable> {
+        (**self).as_table()
     }
 }
 
@@ -393,5 +404,8 @@ impl MeshExcitation for crate::stiffness::MeshTable {
     /// `theta >= 0`, and returns `theta` itself for `0 <= theta < period`.
     fn exact_period_rad(&self) -> Option<f64> {
         Some(self.period_rad())
+    }
+    fn as_table(&self) -> Option<&crate::stiffness::MeshTable> {
+        Some(self)
     }
 }

@@ -3,6 +3,7 @@
 use super::DynamicsError;
 use super::excitation::{MeshExcitation, MeshState};
 use super::model::{DOF, SpurPairModel};
+use crate::stiffness::{MeshTable, TableRow};
 
 /// The rigid-body reference motion and the load at one instant, supplied by an operating
 /// profile (`crate::signal::OperatingProfile` implements [`Drive`]).
@@ -112,6 +113,178 @@ pub struct Sample {
     pub load_torque_nm: f64,
 }
 
+/// Friction terms of the pairs in contact at one mesh position, with `lambda_i = sgn(s_i -
+/// s_pitch)` the direction of sliding of pair i at roll position `s_i` and `L` the length of the
+/// line of action.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Friction {
+    /// Net friction direction `sum_i share_i lambda_i`.
+    sign: f64,
+    /// Friction arm sum about the pinion, `sum_i share_i lambda_i s_i` (m).
+    pinion_arm_m: f64,
+    /// Friction arm sum about the gear, `sum_i share_i lambda_i (L - s_i)` (m).
+    gear_arm_m: f64,
+}
+
+impl Friction {
+    /// The sums over `contacts` given as `(roll_m, load_share)`, in their order.
+    #[inline(always)]
+    fn of(
+        contacts: impl Iterator<Item = (f64, f64)>,
+        pitch_point_roll_m: f64,
+        line_length_m: f64,
+    ) -> Self {
+        let mut sums = Self::default();
+        for (roll_m, load_share) in contacts {
+            // sgn(s - s_pitch), 0 at the pitch point, without branches.
+            let lambda = f64::from(i8::from(roll_m > pitch_point_roll_m))
+                - f64::from(i8::from(roll_m < pitch_point_roll_m));
+            sums.sign += load_share * lambda;
+            sums.pinion_arm_m += load_share * lambda * roll_m;
+            sums.gear_arm_m += load_share * lambda * (line_length_m - roll_m);
+        }
+        sums
+    }
+}
+
+/// The mesh at one position as the integrator uses it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LumpedMesh {
+    stiffness: f64,
+    te: f64,
+    /// Slope of the static transmission error with pinion angle (m/rad).
+    te_slope: f64,
+    friction: Friction,
+}
+
+/// One row of the simulator's copy of a [`MeshTable`], with the interpolation steps to the
+/// next row and the friction terms worked out once: one cache line.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct TableEntry {
+    stiffness: f64,
+    /// `k_(i+1) - k_i` (N/m).
+    stiffness_step: f64,
+    te: f64,
+    /// `e_(i+1) - e_i` (m).
+    te_step: f64,
+    /// `(e_(i+1) - e_i) / step` (m/rad), the slope [`MeshTable::at`] gives on this segment.
+    te_slope: f64,
+    friction: Friction,
+}
+
+/// The simulator's copy of a [`MeshTable`] (see [`MeshExcitation::as_table`]).
+///
+/// It gives what [`MeshTable::at`] gives, with the friction terms of [`Friction::of`] on the
+/// nearer row's contacts, up to rounding: the angle `theta_ref + phi_p` is located as the
+/// reference angle's position, reduced by the exact period and found off the chain of
+/// dependencies that carries the state from step to step, plus `phi_p` times the rows per
+/// radian. (`MeshTable::at` divides the reduced sum by the row step instead.) The rows are the
+/// table's with the first repeated at the end, so the next row never wraps.
+#[derive(Debug, Clone)]
+struct TabulatedMesh {
+    entries: Vec<TableEntry>,
+    period_rad: f64,
+    rows_per_rad: f64,
+    last_row: usize,
+    reduction: PeriodReduction,
+}
+
+impl TabulatedMesh {
+    /// The copy of `table` with the friction terms of a mesh with pitch point
+    /// `pitch_point_roll_m` and line of action `line_length_m`; `None` for an empty table or one
+    /// without a positive, finite period.
+    fn new(table: &MeshTable, pitch_point_roll_m: f64, line_length_m: f64) -> Option<Self> {
+        let rows = table.rows();
+        let reduction = PeriodReduction::new(table.period_rad())?;
+        if rows.is_empty() || !(table.step_rad() > 0.0) {
+            return None;
+        }
+        let friction = |row: &TableRow| {
+            let n = row.contact_count.min(row.contacts.len());
+            Friction::of(
+                row.contacts[..n].iter().copied(),
+                pitch_point_roll_m,
+                line_length_m,
+            )
+        };
+        let mut entries: Vec<TableEntry> = rows
+            .iter()
+            .zip(rows.iter().cycle().skip(1))
+            .map(|(a, b)| TableEntry {
+                stiffness: a.stiffness_n_per_m,
+                stiffness_step: b.stiffness_n_per_m - a.stiffness_n_per_m,
+                te: a.static_te_m,
+                te_step: b.static_te_m - a.static_te_m,
+                te_slope: (b.static_te_m - a.static_te_m) / table.step_rad(),
+                friction: friction(a),
+            })
+            .collect();
+        entries.push(entries[0]);
+        Some(Self {
+            entries,
+            period_rad: table.period_rad(),
+            rows_per_rad: 1.0 / table.step_rad(),
+            last_row: rows.len() - 1,
+            reduction,
+        })
+    }
+
+    /// Row index and fraction of the row step at pinion angle `theta_ref + phi_p`.
+    #[inline(always)]
+    fn locate(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> (usize, f64) {
+        // Off the state's chain: the reference angle is known before the step.
+        let reduced = self.reduction.reduce(reference_angle_rad);
+        let phase = reduced * self.rows_per_rad;
+        let row = (phase as usize).min(self.last_row);
+        let fraction = (phase - row as f64) + phi_p_rad * self.rows_per_rad;
+        // phi_p moves the angle into the next or the previous row now and then (branches
+        // rather than a conversion of the sum, which would lengthen the chain every step).
+        if (0.0..1.0).contains(&fraction) {
+            (row, fraction)
+        } else if (1.0..2.0).contains(&fraction) {
+            (
+                if row == self.last_row { 0 } else { row + 1 },
+                fraction - 1.0,
+            )
+        } else if (-1.0..0.0).contains(&fraction) {
+            (
+                if row == 0 { self.last_row } else { row - 1 },
+                fraction + 1.0,
+            )
+        } else {
+            self.locate_far(reduced, phi_p_rad)
+        }
+    }
+
+    /// [`TabulatedMesh::locate`] when `phi_p` moves the angle by more than a row (or the
+    /// reference angle is negative).
+    #[cold]
+    fn locate_far(&self, reduced_rad: f64, phi_p_rad: f64) -> (usize, f64) {
+        let theta = (reduced_rad + phi_p_rad).rem_euclid(self.period_rad);
+        let phase = theta * self.rows_per_rad;
+        let row = (phase as usize).min(self.last_row);
+        (row, phase - row as f64)
+    }
+
+    #[inline(always)]
+    fn at(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> LumpedMesh {
+        let (row, fraction) = self.locate(reference_angle_rad, phi_p_rad);
+        let (a, b) = (&self.entries[row], &self.entries[row + 1]);
+        LumpedMesh {
+            stiffness: a.stiffness + fraction * a.stiffness_step,
+            te: a.te + fraction * a.te_step,
+            te_slope: a.te_slope,
+            // Contacts from the nearer row, as `MeshTable::at`.
+            friction: if fraction < 0.5 {
+                a.friction
+            } else {
+                b.friction
+            },
+        }
+    }
+}
+
 /// Mesh quantities evaluated at one instant.
 struct MeshEval {
     stiffness: f64,
@@ -119,12 +292,7 @@ struct MeshEval {
     te_rate: f64,
     /// Generalised direction of the mesh force (projection plus friction terms).
     w: [f64; DOF],
-    /// Net friction direction sum_i share_i lambda_i.
-    friction_sign: f64,
-    /// Friction arm sums `sum_i share_i lambda_i s_i` about the pinion and
-    /// `sum_i share_i lambda_i (L - s_i)` about the gear (m).
-    pinion_arm_m: f64,
-    gear_arm_m: f64,
+    friction: Friction,
 }
 
 /// Exact reduction of a non-negative pinion angle modulo the period P of an excitation
@@ -263,6 +431,8 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     last: Sample,
     /// Reduction of the pinion angle by the excitation's exact period, if it has one.
     period: Option<PeriodReduction>,
+    /// The simulator's copy of the excitation's table, if it is one.
+    table: Option<TabulatedMesh>,
 }
 
 /// `g . x` for the mesh projection `g = [r_bp, -r_bg, 1, -1, 0, 0]`, written out so the zero
@@ -391,6 +561,9 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let gz_pinion = mu * p.pinion_base_radius_m * inv_dynamic[0];
         let gz_gear = mu * p.gear_base_radius_m * inv_dynamic[1];
         let period = excitation.exact_period_rad().and_then(PeriodReduction::new);
+        let table = excitation.as_table().and_then(|t| {
+            TabulatedMesh::new(t, p.pitch_point_roll_m, model.line_of_action_length_m())
+        });
 
         let mut sim = Self {
             model,
@@ -420,6 +593,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             in_contact: true,
             last: Sample::default(),
             period,
+            table,
         };
         sim.start_from_static_equilibrium();
         Ok(sim)
@@ -430,12 +604,12 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     fn start_from_static_equilibrium(&mut self) {
         let p = *self.model.params();
         let drive = self.drive.at(0.0);
-        let mesh = self.excitation.at(drive.pinion_angle_rad);
+        let mesh = self.lumped_mesh(drive.pinion_angle_rad, 0.0);
         let force = drive.load_torque_nm / p.gear_base_radius_m;
         let x_p = -force / p.pinion_bearing_stiffness_n_per_m;
         let x_g = force / p.gear_bearing_stiffness_n_per_m;
-        let deflection = force / mesh.stiffness_n_per_m;
-        let phi_g = (x_p - x_g - mesh.static_te_m - deflection) / p.gear_base_radius_m;
+        let deflection = force / mesh.stiffness;
+        let phi_g = (x_p - x_g - mesh.te - deflection) / p.gear_base_radius_m;
         let q = [0.0, phi_g, x_p, x_g, 0.0, 0.0];
         self.set_state(q, [0.0; DOF]);
     }
@@ -534,45 +708,52 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         r
     }
 
-    /// Mesh stiffness, static TE and force direction at the pinion angle implied by `q`.
+    /// The mesh at pinion angle `theta_ref + phi_p`.
     #[inline(always)]
-    fn mesh_eval(&mut self, drive: &DriveState, q: &[f64; DOF], v: &[f64; DOF]) -> MeshEval {
-        let theta_p = drive.pinion_angle_rad + q[0];
+    fn lumped_mesh(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> LumpedMesh {
+        if let Some(table) = &mut self.table {
+            return table.at(reference_angle_rad, phi_p_rad);
+        }
+        let theta_p = reference_angle_rad + phi_p_rad;
         let theta_p = match &mut self.period {
             Some(period) => period.reduce(theta_p),
             None => theta_p,
         };
-        let p = self.model.params();
-        let omega_p = drive.pinion_speed_rad_per_s + v[0];
         let state: MeshState = self.excitation.at(theta_p);
-        let mut sum_sign = 0.0;
-        let mut sum_pinion_arm = 0.0;
-        let mut sum_gear_arm = 0.0;
-        let length = self.model.line_of_action_length_m();
-        for c in state.contacts() {
-            // sgn(s - s_pitch), 0 at the pitch point, without branches.
-            let lambda = f64::from(i8::from(c.roll_m > p.pitch_point_roll_m))
-                - f64::from(i8::from(c.roll_m < p.pitch_point_roll_m));
-            sum_sign += c.load_share * lambda;
-            sum_pinion_arm += c.load_share * lambda * c.roll_m;
-            sum_gear_arm += c.load_share * lambda * (length - c.roll_m);
-        }
-        let mu = p.friction_coeff;
-        MeshEval {
+        let p = self.model.params();
+        LumpedMesh {
             stiffness: state.stiffness_n_per_m,
             te: state.static_te_m,
-            te_rate: state.static_te_slope_m_per_rad * omega_p,
+            te_slope: state.static_te_slope_m_per_rad,
+            friction: Friction::of(
+                state.contacts().iter().map(|c| (c.roll_m, c.load_share)),
+                p.pitch_point_roll_m,
+                self.model.line_of_action_length_m(),
+            ),
+        }
+    }
+
+    /// Mesh stiffness, static TE and force direction at the pinion angle implied by `q`.
+    #[inline(always)]
+    fn mesh_eval(&mut self, drive: &DriveState, q: &[f64; DOF], v: &[f64; DOF]) -> MeshEval {
+        let mesh = self.lumped_mesh(drive.pinion_angle_rad, q[0]);
+        let p = self.model.params();
+        let omega_p = drive.pinion_speed_rad_per_s + v[0];
+        let mu = p.friction_coeff;
+        let friction = mesh.friction;
+        MeshEval {
+            stiffness: mesh.stiffness,
+            te: mesh.te,
+            te_rate: mesh.te_slope * omega_p,
             w: [
-                p.pinion_base_radius_m + mu * sum_pinion_arm,
-                -p.gear_base_radius_m - mu * sum_gear_arm,
+                p.pinion_base_radius_m + mu * friction.pinion_arm_m,
+                -p.gear_base_radius_m - mu * friction.gear_arm_m,
                 1.0,
                 -1.0,
-                mu * sum_sign,
-                -mu * sum_sign,
+                mu * friction.sign,
+                -mu * friction.sign,
             ],
-            friction_sign: sum_sign,
-            pinion_arm_m: sum_pinion_arm,
-            gear_arm_m: sum_gear_arm,
+            friction,
         }
     }
 
@@ -588,7 +769,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             pinion_speed_rad_per_s: drive.pinion_speed_rad_per_s + v[0],
             dte_m: project(g, q) - mesh.te,
             mesh_force_n: force,
-            friction_force_n: p.friction_coeff * mesh.friction_sign * force,
+            friction_force_n: p.friction_coeff * mesh.friction.sign * force,
             mesh_stiffness_n_per_m: mesh.stiffness,
             static_te_m: mesh.te,
             in_contact: self.in_contact,
@@ -613,10 +794,12 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     /// One Newmark step (beta 1/4, gamma 1/2) from `t` to `t + h` ending at `t_next`.
     ///
     /// With `q~ = q + h v + h^2/4 a`, `v~ = v + h/2 a` the new acceleration solves
-    /// `D a + w H (F~ + kappa g.a) = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal),
-    /// `kappa = k h^2/4 + c_m h/2`, `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact.
-    /// The rank-one term is solved by Sherman-Morrison:
-    /// `a = y - z kappa (g.y) / (1 + kappa g.z)` with `y = D^-1 (r - w F~)`, `z = D^-1 w`.
+    /// `D a + w F = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal), with the mesh force
+    /// `F = H (F~ + kappa g.a)`, `kappa = k h^2/4 + c_m h/2`,
+    /// `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact and 0 apart. In contact,
+    /// `a = D^-1 (r - w F)` put into `F = F~ + kappa g.a` gives the force directly,
+    /// `F = (F~ + kappa g.a_free) / (1 + kappa g.z)` with `a_free = D^-1 r`, `z = D^-1 w`
+    /// (Sherman-Morrison on the rank-one mesh term), and then `a = a_free - z F`.
     #[inline(always)]
     fn newmark_step(&mut self, t_next: f64) -> (DriveState, MeshEval, f64) {
         let h = self.step_s;
@@ -637,54 +820,40 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
 
         // Free flight: D a = r.
         let mut a_free = [0.0; DOF];
-        for i in 0..DOF {
-            a_free[i] = inv[i] * r[i];
-        }
-        let ga_free = project(g, &a_free);
-        // In contact: Sherman-Morrison on the rank-one mesh term.
-        let mut y = [0.0; DOF];
         let mut z = [0.0; DOF];
         for i in 0..DOF {
+            a_free[i] = inv[i] * r[i];
             z[i] = inv[i] * mesh.w[i];
-            y[i] = a_free[i] - z[i] * force_pred;
         }
+        let ga_free = project(g, &a_free);
         // g . z, from the friction arm sums: three operations after the table lookup instead of
         // the projection of z.
-        let gz = self.gz_base + self.gz_pinion * mesh.pinion_arm_m + self.gz_gear * mesh.gear_arm_m;
-        let gy = ga_free - gz * force_pred;
-        // The reciprocal depends only on the mesh state, so it is computed off the chain that
-        // carries the state from step to step.
+        let gz = self.gz_base
+            + self.gz_pinion * mesh.friction.pinion_arm_m
+            + self.gz_gear * mesh.friction.gear_arm_m;
+        // In contact. The reciprocal depends only on the mesh state, so it is computed beside
+        // the force rather than after it.
         let inv_den = 1.0 / (1.0 + kappa * gz);
-        let scale = kappa * inv_den * gy;
-        let ga_contact = gy - gz * scale;
-        let force_contact = force_pred + kappa * ga_contact;
-        let d_contact = d_pred + hh4 * ga_contact;
-        let contact_consistent = force_contact > 0.0 && d_contact > 0.0;
-
+        let force_contact = (force_pred + kappa * ga_free) * inv_den;
+        let d_contact = d_pred + hh4 * (ga_free - gz * force_contact);
         let contact = if self.in_contact {
-            contact_consistent
+            force_contact > 0.0 && d_contact > 0.0
         } else {
             let d_free = d_pred + hh4 * ga_free;
             let rate_free = rate_pred + h2 * ga_free;
             d_free > 0.0 && k * d_free + c * rate_free > 0.0 && force_contact > 0.0
         };
-        let force = if contact {
-            for i in 0..DOF {
-                self.a[i] = y[i] - z[i] * scale;
-            }
-            force_contact
-        } else {
-            self.a = a_free;
-            0.0
-        };
+        let force = if contact { force_contact } else { 0.0 };
         let hh = h * h;
         for i in 0..DOF {
-            self.q[i] = qp[i] + hh4 * self.a[i];
-            self.v[i] = vp[i] + h2 * self.a[i];
+            let a = a_free[i] - z[i] * force;
+            self.a[i] = a;
+            self.q[i] = qp[i] + hh4 * a;
+            self.v[i] = vp[i] + h2 * a;
             // q + h v + h^2/4 a and v + h/2 a of the next step, with q = qp + h^2/4 a and
             // v = vp + h/2 a substituted.
-            self.q_pred[i] = (qp[i] + h * vp[i]) + hh * self.a[i];
-            self.v_pred[i] = vp[i] + h * self.a[i];
+            self.q_pred[i] = (qp[i] + h * vp[i]) + hh * a;
+            self.v_pred[i] = vp[i] + h * a;
         }
         self.in_contact = contact;
         (drive, mesh, force)
@@ -700,8 +869,9 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         }
         self.sample_index += 1;
         let (drive, mesh, force) = self.newmark_step(self.time_s());
-        self.last = self.sample(&drive, &mesh, force);
-        self.last
+        let sample = self.sample(&drive, &mesh, force);
+        self.last = sample;
+        sample
     }
 }
 

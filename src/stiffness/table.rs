@@ -140,6 +140,16 @@ impl MeshTable {
         self.period_rad
     }
 
+    /// Angle between rows (rad of the pinion): row `i` sits at `i * step_rad`.
+    pub fn step_rad(&self) -> f64 {
+        self.step_rad
+    }
+
+    /// The rows, one per `step_rad` from angle 0; after the last the table starts again.
+    pub fn rows(&self) -> &[TableRow] {
+        &self.rows
+    }
+
     /// Pinion tooth count.
     pub fn pinion_teeth(&self) -> u32 {
         self.pinion_teeth
