@@ -230,14 +230,23 @@ impl TabulatedMesh {
         })
     }
 
-    /// Row index and fraction of the row step at pinion angle `theta_ref + phi_p`.
+    /// Row index and fraction of the row step at pinion angle `theta_ref + phi_p`,
+    /// `phi_p = phi_base - phi_slope F`.
     #[inline(always)]
-    fn locate(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> (usize, f64) {
-        // Off the state's chain: the reference angle is known before the step.
+    fn locate(
+        &mut self,
+        reference_angle_rad: f64,
+        phi_base: f64,
+        phi_slope: f64,
+        force: f64,
+    ) -> (usize, f64) {
+        // Off the state's chain: the reference angle is known before the step, phi_base and
+        // phi_slope before the force.
         let reduced = self.reduction.reduce(reference_angle_rad);
         let phase = reduced * self.rows_per_rad;
         let row = (phase as usize).min(self.last_row);
-        let fraction = (phase - row as f64) + phi_p_rad * self.rows_per_rad;
+        let fraction = ((phase - row as f64) + phi_base * self.rows_per_rad)
+            - (phi_slope * self.rows_per_rad) * force;
         // phi_p moves the angle into the next or the previous row now and then (branches
         // rather than a conversion of the sum, which would lengthen the chain every step).
         if (0.0..1.0).contains(&fraction) {
@@ -253,7 +262,7 @@ impl TabulatedMesh {
                 fraction + 1.0,
             )
         } else {
-            self.locate_far(reduced, phi_p_rad)
+            self.locate_far(reduced, phi_base - phi_slope * force)
         }
     }
 
@@ -268,8 +277,14 @@ impl TabulatedMesh {
     }
 
     #[inline(always)]
-    fn at(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> LumpedMesh {
-        let (row, fraction) = self.locate(reference_angle_rad, phi_p_rad);
+    fn at(
+        &mut self,
+        reference_angle_rad: f64,
+        phi_base: f64,
+        phi_slope: f64,
+        force: f64,
+    ) -> LumpedMesh {
+        let (row, fraction) = self.locate(reference_angle_rad, phi_base, phi_slope, force);
         let (a, b) = (&self.entries[row], &self.entries[row + 1]);
         LumpedMesh {
             stiffness: a.stiffness + fraction * a.stiffness_step,
@@ -419,14 +434,15 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     gz_base: f64,
     gz_pinion: f64,
     gz_gear: f64,
+    /// Weights of the restoring terms in `g . D^-1 r`: `g_i / D_i` times `C0_i`, `K0_i` and
+    /// `h C0_i + h^2 K0_i` (zero beyond the four coordinates the mesh projects on).
+    g_inv_c0: [f64; 4],
+    g_inv_k0: [f64; 4],
+    g_inv_step: [f64; 4],
     q: [f64; DOF],
     v: [f64; DOF],
-    a: [f64; DOF],
-    /// Newmark predictors of the next step, `q + h v + h^2/4 a` and `v + h/2 a`, kept from the
-    /// end of the previous step (there `qp + h vp + h^2 a` and `vp + h a` in the previous step's
-    /// predictors, which puts one multiply-add between the new acceleration and them).
-    q_pred: [f64; DOF],
-    v_pred: [f64; DOF],
+    /// The next step's predictors.
+    next: Predictors,
     in_contact: bool,
     last: Sample,
     /// Reduction of the pinion angle by the excitation's exact period, if it has one.
@@ -440,6 +456,35 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
 #[inline(always)]
 fn project(g: &[f64; DOF], x: &[f64; DOF]) -> f64 {
     (g[0] * x[0] + g[1] * x[1]) + (x[2] - x[3])
+}
+
+/// `sum_i w_i x_i` over the four coordinates the mesh projects on.
+#[inline(always)]
+fn weighted4(w: &[f64; 4], x: &[f64; DOF]) -> f64 {
+    (w[0] * x[0] + w[1] * x[1]) + (w[2] * x[2] + w[3] * x[3])
+}
+
+/// The next step's Newmark predictors, `q~ = q_base - h^2 z F` and `v~ = v_base - h z F`, held
+/// apart from the force F of the step that made them (there `q_base = q~ + h v~ + h^2 a_free`,
+/// `v_base = v~ + h a_free`, `a = a_free - z F`), with the sums the next force needs formed
+/// before F is known. The next step's force then depends on this one's through a few scalar
+/// operations rather than through the six coordinates: the chain of dependent operations from
+/// force to force is what sets the integrator's speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Predictors {
+    q_base: [f64; DOF],
+    v_base: [f64; DOF],
+    /// `z = D^-1 w` of the step that made them.
+    z: [f64; DOF],
+    force: f64,
+    /// `g . q_base`, `g . v_base`, `g . z`.
+    g_q_base: f64,
+    g_v_base: f64,
+    gz: f64,
+    /// `g . D^-1 (C0 v_base + K0 q_base)`.
+    restoring_base: f64,
+    /// `g . D^-1 (h C0 + h^2 K0) z`.
+    restoring_z: f64,
 }
 
 impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
@@ -560,6 +605,12 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             + inv_dynamic[3];
         let gz_pinion = mu * p.pinion_base_radius_m * inv_dynamic[0];
         let gz_gear = mu * p.gear_base_radius_m * inv_dynamic[1];
+        let weights = |coeff: &dyn Fn(usize) -> f64| -> [f64; 4] {
+            std::array::from_fn(|i| g[i] * inv_dynamic[i] * coeff(i))
+        };
+        let g_inv_c0 = weights(&|i| c0[i]);
+        let g_inv_k0 = weights(&|i| k0[i]);
+        let g_inv_step = weights(&|i| step_s * c0[i] + step_s * step_s * k0[i]);
         let period = excitation.exact_period_rad().and_then(PeriodReduction::new);
         let table = excitation.as_table().and_then(|t| {
             TabulatedMesh::new(t, p.pitch_point_roll_m, model.line_of_action_length_m())
@@ -585,11 +636,22 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             gz_base,
             gz_pinion,
             gz_gear,
+            g_inv_c0,
+            g_inv_k0,
+            g_inv_step,
             q: [0.0; DOF],
             v: [0.0; DOF],
-            a: [0.0; DOF],
-            q_pred: [0.0; DOF],
-            v_pred: [0.0; DOF],
+            next: Predictors {
+                q_base: [0.0; DOF],
+                v_base: [0.0; DOF],
+                z: [0.0; DOF],
+                force: 0.0,
+                g_q_base: 0.0,
+                g_v_base: 0.0,
+                gz: 0.0,
+                restoring_base: 0.0,
+                restoring_z: 0.0,
+            },
             in_contact: true,
             last: Sample::default(),
             period,
@@ -604,7 +666,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     fn start_from_static_equilibrium(&mut self) {
         let p = *self.model.params();
         let drive = self.drive.at(0.0);
-        let mesh = self.lumped_mesh(drive.pinion_angle_rad, 0.0);
+        let mesh = self.lumped_mesh(drive.pinion_angle_rad, 0.0, 0.0, 0.0);
         let force = drive.load_torque_nm / p.gear_base_radius_m;
         let x_p = -force / p.pinion_bearing_stiffness_n_per_m;
         let x_g = force / p.gear_bearing_stiffness_n_per_m;
@@ -622,7 +684,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         self.v = v;
         let t = self.time_s();
         let drive = self.drive.at(t);
-        let mesh = self.mesh_eval(&drive, &q, &v);
+        let mesh = self.mesh_eval(&drive, q[0], 0.0, 0.0, v[0]);
         let d = project(&self.g, &q) - mesh.te;
         let d_rate = project(&self.g, &v) - mesh.te_rate;
         let trial = mesh.stiffness * d + self.mesh_damping * d_rate;
@@ -635,11 +697,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             0.25 * self.step_s * self.step_s,
             0.5 * self.step_s,
         );
+        let mut q_pred = [0.0; DOF];
+        let mut v_pred = [0.0; DOF];
         for i in 0..DOF {
-            self.a[i] = (rhs[i] - mesh.w[i] * force) / m[i];
-            self.q_pred[i] = self.q[i] + h * self.v[i] + hh4 * self.a[i];
-            self.v_pred[i] = self.v[i] + h2 * self.a[i];
+            let a = (rhs[i] - mesh.w[i] * force) / m[i];
+            q_pred[i] = q[i] + h * v[i] + hh4 * a;
+            v_pred[i] = v[i] + h2 * a;
         }
+        self.next = self.predictors(q_pred, v_pred, [0.0; DOF], 0.0);
         self.last = self.sample(&drive, &mesh, force);
     }
 
@@ -687,6 +752,17 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     /// stiffness terms.
     #[inline(always)]
     fn rhs(&self, drive: &DriveState, q: &[f64; DOF], v: &[f64; DOF]) -> [f64; DOF] {
+        let f = self.external_force(drive);
+        let mut r = [0.0; DOF];
+        for i in 0..DOF {
+            r[i] = (f[i] - self.c0[i] * v[i]) - self.k0[i] * q[i];
+        }
+        r
+    }
+
+    /// External generalised forces: the drive's torques.
+    #[inline(always)]
+    fn external_force(&self, drive: &DriveState) -> [f64; DOF] {
         let p = self.model.params();
         let rho = self.gear_ratio;
         let alpha = drive.pinion_accel_rad_per_s2;
@@ -701,20 +777,22 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             0.0,
             0.0,
         ];
-        let mut r = [0.0; DOF];
-        for i in 0..DOF {
-            r[i] = f[i] - self.c0[i] * v[i] - self.k0[i] * q[i];
-        }
-        r
+        f
     }
 
-    /// The mesh at pinion angle `theta_ref + phi_p`.
+    /// The mesh at pinion angle `theta_ref + phi_base - phi_slope F`.
     #[inline(always)]
-    fn lumped_mesh(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> LumpedMesh {
+    fn lumped_mesh(
+        &mut self,
+        reference_angle_rad: f64,
+        phi_base: f64,
+        phi_slope: f64,
+        force: f64,
+    ) -> LumpedMesh {
         if let Some(table) = &mut self.table {
-            return table.at(reference_angle_rad, phi_p_rad);
+            return table.at(reference_angle_rad, phi_base, phi_slope, force);
         }
-        let theta_p = reference_angle_rad + phi_p_rad;
+        let theta_p = reference_angle_rad + (phi_base - phi_slope * force);
         let theta_p = match &mut self.period {
             Some(period) => period.reduce(theta_p),
             None => theta_p,
@@ -733,12 +811,20 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         }
     }
 
-    /// Mesh stiffness, static TE and force direction at the pinion angle implied by `q`.
+    /// Mesh stiffness, static TE and force direction at pinion angle deviation
+    /// `phi_p = phi_base - phi_slope F` and its rate `phi_p_rate`.
     #[inline(always)]
-    fn mesh_eval(&mut self, drive: &DriveState, q: &[f64; DOF], v: &[f64; DOF]) -> MeshEval {
-        let mesh = self.lumped_mesh(drive.pinion_angle_rad, q[0]);
+    fn mesh_eval(
+        &mut self,
+        drive: &DriveState,
+        phi_base: f64,
+        phi_slope: f64,
+        force: f64,
+        phi_p_rate: f64,
+    ) -> MeshEval {
+        let mesh = self.lumped_mesh(drive.pinion_angle_rad, phi_base, phi_slope, force);
         let p = self.model.params();
-        let omega_p = drive.pinion_speed_rad_per_s + v[0];
+        let omega_p = drive.pinion_speed_rad_per_s + phi_p_rate;
         let mu = p.friction_coeff;
         let friction = mesh.friction;
         MeshEval {
@@ -791,49 +877,80 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         }
     }
 
+    /// The predictors `q_base - h^2 z F`, `v_base - h z F` with their sums.
+    #[inline(always)]
+    fn predictors(
+        &self,
+        q_base: [f64; DOF],
+        v_base: [f64; DOF],
+        z: [f64; DOF],
+        force: f64,
+    ) -> Predictors {
+        let g = &self.g;
+        Predictors {
+            q_base,
+            v_base,
+            z,
+            force,
+            g_q_base: project(g, &q_base),
+            g_v_base: project(g, &v_base),
+            gz: project(g, &z),
+            restoring_base: weighted4(&self.g_inv_c0, &v_base) + weighted4(&self.g_inv_k0, &q_base),
+            restoring_z: weighted4(&self.g_inv_step, &z),
+        }
+    }
+
     /// One Newmark step (beta 1/4, gamma 1/2) from `t` to `t + h` ending at `t_next`.
     ///
-    /// With `q~ = q + h v + h^2/4 a`, `v~ = v + h/2 a` the new acceleration solves
-    /// `D a + w F = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal), with the mesh force
-    /// `F = H (F~ + kappa g.a)`, `kappa = k h^2/4 + c_m h/2`,
-    /// `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact and 0 apart. In contact,
-    /// `a = D^-1 (r - w F)` put into `F = F~ + kappa g.a` gives the force directly,
-    /// `F = (F~ + kappa g.a_free) / (1 + kappa g.z)` with `a_free = D^-1 r`, `z = D^-1 w`
-    /// (Sherman-Morrison on the rank-one mesh term), and then `a = a_free - z F`.
+    /// With the predictors `q~ = q + h v + h^2/4 a`, `v~ = v + h/2 a` the new acceleration
+    /// solves `D a + w F = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal), `r` the external forces
+    /// minus `C0 v~ + K0 q~`, with the mesh force `F = H (F~ + kappa g.a)`,
+    /// `kappa = k h^2/4 + c_m h/2`, `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact
+    /// and 0 apart. In contact, `a = D^-1 (r - w F)` put into `F = F~ + kappa g.a` gives the
+    /// force directly, `F = (F~ + kappa g.a_free) / (1 + kappa g.z)` with `a_free = D^-1 r` and
+    /// `z = D^-1 w` (Sherman-Morrison on the rank-one mesh term); then `a = a_free - z F`, and
+    /// the next predictors are `q~ + h v~ + h^2 a`, `v~ + h a`.
+    ///
+    /// The predictors come as [`Predictors`] (affine in the previous force), and `g.q~`,
+    /// `g.v~`, `g.a_free` and the pinion angle are formed from their parts, so the previous
+    /// force enters each through one multiply-add.
     #[inline(always)]
-    fn newmark_step(&mut self, t_next: f64) -> (DriveState, MeshEval, f64) {
+    fn newmark_step(&mut self, t_next: f64) -> StepResult {
         let h = self.step_s;
         let hh4 = 0.25 * h * h;
         let h2 = 0.5 * h;
+        let hh = h * h;
         let drive = self.drive.at(t_next);
-        let (qp, vp) = (self.q_pred, self.v_pred);
-        let mesh = self.mesh_eval(&drive, &qp, &vp);
+        let pre = self.next;
+        let f_prev = pre.force;
+        let mut qp = [0.0; DOF];
+        let mut vp = [0.0; DOF];
+        for i in 0..DOF {
+            qp[i] = pre.q_base[i] - (hh * pre.z[i]) * f_prev;
+            vp[i] = pre.v_base[i] - (h * pre.z[i]) * f_prev;
+        }
+        let mesh = self.mesh_eval(&drive, pre.q_base[0], hh * pre.z[0], f_prev, vp[0]);
         let g = &self.g;
-        let r = self.rhs(&drive, &qp, &vp);
-        let inv = &self.inv_dynamic;
         let k = mesh.stiffness;
         let c = self.mesh_damping;
-        let d_pred = project(g, &qp) - mesh.te;
-        let rate_pred = project(g, &vp) - mesh.te_rate;
+        let d_pred = (pre.g_q_base - mesh.te) - (hh * pre.gz) * f_prev;
+        let rate_pred = (pre.g_v_base - mesh.te_rate) - (h * pre.gz) * f_prev;
         let force_pred = k * d_pred + c * rate_pred;
         let kappa = hh4 * k + h2 * c;
-
-        // Free flight: D a = r.
-        let mut a_free = [0.0; DOF];
-        let mut z = [0.0; DOF];
-        for i in 0..DOF {
-            a_free[i] = inv[i] * r[i];
-            z[i] = inv[i] * mesh.w[i];
-        }
-        let ga_free = project(g, &a_free);
+        let external = self.external_force(&drive);
+        // g . D^-1 r, from the parts of the predictors.
+        let ga_free = ((g[0] * self.inv_dynamic[0] * external[0]
+            + g[1] * self.inv_dynamic[1] * external[1])
+            - pre.restoring_base)
+            + pre.restoring_z * f_prev;
         // g . z, from the friction arm sums: three operations after the table lookup instead of
         // the projection of z.
         let gz = self.gz_base
             + self.gz_pinion * mesh.friction.pinion_arm_m
             + self.gz_gear * mesh.friction.gear_arm_m;
-        // In contact. The reciprocal depends only on the mesh state, so it is computed beside
-        // the force rather than after it.
-        let inv_den = 1.0 / (1.0 + kappa * gz);
+        // In contact. `1 + kappa g.z` depends only on the mesh state, so its reciprocal is
+        // formed beside the force rather than after it.
+        let inv_den = 1.0 / ((1.0 + h2 * c * gz) + (hh4 * gz) * k);
         let force_contact = (force_pred + kappa * ga_free) * inv_den;
         let d_contact = d_pred + hh4 * (ga_free - gz * force_contact);
         let contact = if self.in_contact {
@@ -844,19 +961,31 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             d_free > 0.0 && k * d_free + c * rate_free > 0.0 && force_contact > 0.0
         };
         let force = if contact { force_contact } else { 0.0 };
-        let hh = h * h;
-        for i in 0..DOF {
-            let a = a_free[i] - z[i] * force;
-            self.a[i] = a;
-            self.q[i] = qp[i] + hh4 * a;
-            self.v[i] = vp[i] + h2 * a;
-            // q + h v + h^2/4 a and v + h/2 a of the next step, with q = qp + h^2/4 a and
-            // v = vp + h/2 a substituted.
-            self.q_pred[i] = (qp[i] + h * vp[i]) + hh * a;
-            self.v_pred[i] = vp[i] + h * a;
-        }
         self.in_contact = contact;
-        (drive, mesh, force)
+
+        // The coordinates, off the force's chain: free-flight acceleration and the parts of the
+        // next predictors.
+        let inv = &self.inv_dynamic;
+        let mut a_free = [0.0; DOF];
+        let mut z = [0.0; DOF];
+        let mut q_base = [0.0; DOF];
+        let mut v_base = [0.0; DOF];
+        for i in 0..DOF {
+            a_free[i] = inv[i] * ((external[i] - self.c0[i] * vp[i]) - self.k0[i] * qp[i]);
+            z[i] = inv[i] * mesh.w[i];
+            q_base[i] = (qp[i] + h * vp[i]) + hh * a_free[i];
+            v_base[i] = vp[i] + h * a_free[i];
+        }
+        self.next = self.predictors(q_base, v_base, z, force);
+        StepResult {
+            drive,
+            mesh,
+            force,
+            qp,
+            vp,
+            a_free,
+            z,
+        }
     }
 
     /// Advances by one output sample (all its sub-steps) and returns the sample at its end.
@@ -868,11 +997,28 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             self.newmark_step(t0 + f64::from(j) * self.step_s);
         }
         self.sample_index += 1;
-        let (drive, mesh, force) = self.newmark_step(self.time_s());
-        let sample = self.sample(&drive, &mesh, force);
+        let end = self.newmark_step(self.time_s());
+        let (hh4, h2) = (0.25 * self.step_s * self.step_s, 0.5 * self.step_s);
+        for i in 0..DOF {
+            let a = end.a_free[i] - end.z[i] * end.force;
+            self.q[i] = end.qp[i] + hh4 * a;
+            self.v[i] = end.vp[i] + h2 * a;
+        }
+        let sample = self.sample(&end.drive, &end.mesh, end.force);
         self.last = sample;
         sample
     }
+}
+
+/// What a Newmark step leaves for the output sample.
+struct StepResult {
+    drive: DriveState,
+    mesh: MeshEval,
+    force: f64,
+    qp: [f64; DOF],
+    vp: [f64; DOF],
+    a_free: [f64; DOF],
+    z: [f64; DOF],
 }
 
 #[cfg(test)]
