@@ -188,6 +188,8 @@ struct TabulatedMesh {
     rows_per_rad: f64,
     last_row: usize,
     reduction: PeriodReduction,
+    /// Pinion angle deviation at the last relocation, `phi_0` of [`TabulatedMesh::locate`] (rad).
+    phi_offset_rad: f64,
 }
 
 impl TabulatedMesh {
@@ -227,11 +229,18 @@ impl TabulatedMesh {
             rows_per_rad: 1.0 / table.step_rad(),
             last_row: rows.len() - 1,
             reduction,
+            phi_offset_rad: 0.0,
         })
     }
 
     /// Row index and fraction of the row step at pinion angle `theta_ref + phi_p`,
     /// `phi_p = phi_base - phi_slope F`.
+    ///
+    /// The angle is split as `(theta_ref + phi_0) + (phi_p - phi_0)` with `phi_0` the deviation
+    /// at the last relocation: the first part, reduced by the period, is known before the step,
+    /// and the second stays within a row or so (the deviation drifts slowly, with the speed
+    /// governor's offset, and vibrates by far less than a row), so the force enters the row
+    /// fraction through one multiply-add.
     #[inline(always)]
     fn locate(
         &mut self,
@@ -240,15 +249,14 @@ impl TabulatedMesh {
         phi_slope: f64,
         force: f64,
     ) -> (usize, f64) {
-        // Off the state's chain: the reference angle is known before the step, phi_base and
-        // phi_slope before the force.
-        let reduced = self.reduction.reduce(reference_angle_rad);
+        let reduced = self.reduction.reduce(reference_angle_rad + self.phi_offset_rad);
         let phase = reduced * self.rows_per_rad;
         let row = (phase as usize).min(self.last_row);
-        let fraction = ((phase - row as f64) + phi_base * self.rows_per_rad)
+        let fraction = ((phase - row as f64) + (phi_base - self.phi_offset_rad) * self.rows_per_rad)
             - (phi_slope * self.rows_per_rad) * force;
-        // phi_p moves the angle into the next or the previous row now and then (branches
-        // rather than a conversion of the sum, which would lengthen the chain every step).
+        // The deviation moves the angle into the next or the previous row now and then
+        // (branches rather than a conversion of the sum, which would lengthen the chain every
+        // step).
         if (0.0..1.0).contains(&fraction) {
             (row, fraction)
         } else if (1.0..2.0).contains(&fraction) {
@@ -262,15 +270,18 @@ impl TabulatedMesh {
                 fraction + 1.0,
             )
         } else {
-            self.locate_far(reduced, phi_base - phi_slope * force)
+            self.locate_far(reference_angle_rad, phi_base - phi_slope * force)
         }
     }
 
-    /// [`TabulatedMesh::locate`] when `phi_p` moves the angle by more than a row (or the
-    /// reference angle is negative).
+    /// [`TabulatedMesh::locate`] when the deviation has moved by more than a row since the
+    /// last relocation (or the angle is negative): relocates at the deviation `phi_p`.
     #[cold]
-    fn locate_far(&self, reduced_rad: f64, phi_p_rad: f64) -> (usize, f64) {
-        let theta = (reduced_rad + phi_p_rad).rem_euclid(self.period_rad);
+    fn locate_far(&mut self, reference_angle_rad: f64, phi_p_rad: f64) -> (usize, f64) {
+        if phi_p_rad.is_finite() {
+            self.phi_offset_rad = phi_p_rad;
+        }
+        let theta = (reference_angle_rad + phi_p_rad).rem_euclid(self.period_rad);
         let phase = theta * self.rows_per_rad;
         let row = (phase as usize).min(self.last_row);
         (row, phase - row as f64)
