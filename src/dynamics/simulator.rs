@@ -715,7 +715,11 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             q_pred[i] = q[i] + h * v[i] + hh4 * a;
             v_pred[i] = v[i] + h2 * a;
         }
-        self.next = self.predictors(q_pred, v_pred, [0.0; DOF], 0.0);
+        self.next.q_base = q_pred;
+        self.next.v_base = v_pred;
+        self.next.z = [0.0; DOF];
+        self.next.force = 0.0;
+        self.sum_predictors();
         self.last = self.sample(&drive, &mesh, force);
     }
 
@@ -888,30 +892,21 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         }
     }
 
-    /// The predictors `q_base - h^2 z F`, `v_base - h z F` with their sums.
+    /// The sums of [`Predictors`] over its parts.
     #[inline(always)]
-    fn predictors(
-        &self,
-        q_base: [f64; DOF],
-        v_base: [f64; DOF],
-        z: [f64; DOF],
-        force: f64,
-    ) -> Predictors {
+    fn sum_predictors(&mut self) {
         let g = &self.g;
-        Predictors {
-            q_base,
-            v_base,
-            z,
-            force,
-            g_q_base: project(g, &q_base),
-            g_v_base: project(g, &v_base),
-            gz: project(g, &z),
-            restoring_base: weighted4(&self.g_inv_c0, &v_base) + weighted4(&self.g_inv_k0, &q_base),
-            restoring_z: weighted4(&self.g_inv_step, &z),
-        }
+        let next = &mut self.next;
+        next.g_q_base = project(g, &next.q_base);
+        next.g_v_base = project(g, &next.v_base);
+        next.gz = project(g, &next.z);
+        next.restoring_base =
+            weighted4(&self.g_inv_c0, &next.v_base) + weighted4(&self.g_inv_k0, &next.q_base);
+        next.restoring_z = weighted4(&self.g_inv_step, &next.z);
     }
 
-    /// One Newmark step (beta 1/4, gamma 1/2) from `t` to `t + h` ending at `t_next`.
+    /// One Newmark step (beta 1/4, gamma 1/2) from `t` to `t + h` ending at `t_next`; with
+    /// `keep_state` it also sets the state `q`, `v` at `t_next`.
     ///
     /// With the predictors `q~ = q + h v + h^2/4 a`, `v~ = v + h/2 a` the new acceleration
     /// solves `D a + w F = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal), `r` the external forces
@@ -924,24 +919,19 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     ///
     /// The predictors come as [`Predictors`] (affine in the previous force), and `g.q~`,
     /// `g.v~`, `g.a_free` and the pinion angle are formed from their parts, so the previous
-    /// force enters each through one multiply-add.
+    /// force enters each through one multiply-add. The coordinates are then updated one at a
+    /// time in place.
     #[inline(always)]
-    fn newmark_step(&mut self, t_next: f64) -> StepResult {
+    fn newmark_step(&mut self, t_next: f64, keep_state: bool) -> (DriveState, MeshEval, f64) {
         let h = self.step_s;
         let hh4 = 0.25 * h * h;
         let h2 = 0.5 * h;
         let hh = h * h;
         let drive = self.drive.at(t_next);
-        let pre = self.next;
-        let f_prev = pre.force;
-        let mut qp = [0.0; DOF];
-        let mut vp = [0.0; DOF];
-        for i in 0..DOF {
-            qp[i] = pre.q_base[i] - (hh * pre.z[i]) * f_prev;
-            vp[i] = pre.v_base[i] - (h * pre.z[i]) * f_prev;
-        }
-        let mesh = self.mesh_eval(&drive, pre.q_base[0], hh * pre.z[0], f_prev, vp[0]);
-        let g = &self.g;
+        let f_prev = self.next.force;
+        let (q_base0, v_base0, z0) = (self.next.q_base[0], self.next.v_base[0], self.next.z[0]);
+        let mesh = self.mesh_eval(&drive, q_base0, hh * z0, f_prev, v_base0 - (h * z0) * f_prev);
+        let pre = &self.next;
         let k = mesh.stiffness;
         let c = self.mesh_damping;
         let d_pred = (pre.g_q_base - mesh.te) - (hh * pre.gz) * f_prev;
@@ -950,8 +940,8 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let kappa = hh4 * k + h2 * c;
         let external = self.external_force(&drive);
         // g . D^-1 r, from the parts of the predictors.
-        let ga_free = ((g[0] * self.inv_dynamic[0] * external[0]
-            + g[1] * self.inv_dynamic[1] * external[1])
+        let ga_free = ((self.g[0] * self.inv_dynamic[0] * external[0]
+            + self.g[1] * self.inv_dynamic[1] * external[1])
             - pre.restoring_base)
             + pre.restoring_z * f_prev;
         // g . z, from the friction arm sums: three operations after the table lookup instead of
@@ -974,29 +964,27 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let force = if contact { force_contact } else { 0.0 };
         self.in_contact = contact;
 
-        // The coordinates, off the force's chain: free-flight acceleration and the parts of the
-        // next predictors.
-        let inv = &self.inv_dynamic;
-        let mut a_free = [0.0; DOF];
-        let mut z = [0.0; DOF];
-        let mut q_base = [0.0; DOF];
-        let mut v_base = [0.0; DOF];
+        // The coordinates, off the force's chain: this step's predictors, free-flight
+        // acceleration and the parts of the next predictors.
+        let next = &mut self.next;
         for i in 0..DOF {
-            a_free[i] = inv[i] * ((external[i] - self.c0[i] * vp[i]) - self.k0[i] * qp[i]);
-            z[i] = inv[i] * mesh.w[i];
-            q_base[i] = (qp[i] + h * vp[i]) + hh * a_free[i];
-            v_base[i] = vp[i] + h * a_free[i];
+            let qp = next.q_base[i] - (hh * next.z[i]) * f_prev;
+            let vp = next.v_base[i] - (h * next.z[i]) * f_prev;
+            let inv = self.inv_dynamic[i];
+            let a_free = inv * ((external[i] - self.c0[i] * vp) - self.k0[i] * qp);
+            let z = inv * mesh.w[i];
+            if keep_state {
+                let a = a_free - z * force;
+                self.q[i] = qp + hh4 * a;
+                self.v[i] = vp + h2 * a;
+            }
+            next.q_base[i] = (qp + h * vp) + hh * a_free;
+            next.v_base[i] = vp + h * a_free;
+            next.z[i] = z;
         }
-        self.next = self.predictors(q_base, v_base, z, force);
-        StepResult {
-            drive,
-            mesh,
-            force,
-            qp,
-            vp,
-            a_free,
-            z,
-        }
+        next.force = force;
+        self.sum_predictors();
+        (drive, mesh, force)
     }
 
     /// Advances by one output sample (all its sub-steps) and returns the sample at its end.
@@ -1005,31 +993,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let n = self.substeps;
         let t0 = self.time_s();
         for j in 1..n {
-            self.newmark_step(t0 + f64::from(j) * self.step_s);
+            self.newmark_step(t0 + f64::from(j) * self.step_s, false);
         }
         self.sample_index += 1;
-        let end = self.newmark_step(self.time_s());
-        let (hh4, h2) = (0.25 * self.step_s * self.step_s, 0.5 * self.step_s);
-        for i in 0..DOF {
-            let a = end.a_free[i] - end.z[i] * end.force;
-            self.q[i] = end.qp[i] + hh4 * a;
-            self.v[i] = end.vp[i] + h2 * a;
-        }
-        let sample = self.sample(&end.drive, &end.mesh, end.force);
+        let (drive, mesh, force) = self.newmark_step(self.time_s(), true);
+        let sample = self.sample(&drive, &mesh, force);
         self.last = sample;
         sample
     }
-}
-
-/// What a Newmark step leaves for the output sample.
-struct StepResult {
-    drive: DriveState,
-    mesh: MeshEval,
-    force: f64,
-    qp: [f64; DOF],
-    vp: [f64; DOF],
-    a_free: [f64; DOF],
-    z: [f64; DOF],
 }
 
 #[cfg(test)]
