@@ -249,10 +249,13 @@ impl TabulatedMesh {
         phi_slope: f64,
         force: f64,
     ) -> (usize, f64) {
-        let reduced = self.reduction.reduce(reference_angle_rad + self.phi_offset_rad);
+        let reduced = self
+            .reduction
+            .reduce(reference_angle_rad + self.phi_offset_rad);
         let phase = reduced * self.rows_per_rad;
         let row = (phase as usize).min(self.last_row);
-        let fraction = ((phase - row as f64) + (phi_base - self.phi_offset_rad) * self.rows_per_rad)
+        let fraction = ((phase - row as f64)
+            + (phi_base - self.phi_offset_rad) * self.rows_per_rad)
             - (phi_slope * self.rows_per_rad) * force;
         // The deviation moves the angle into the next or the previous row now and then
         // (branches rather than a conversion of the sum, which would lengthen the chain every
@@ -930,7 +933,13 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let drive = self.drive.at(t_next);
         let f_prev = self.next.force;
         let (q_base0, v_base0, z0) = (self.next.q_base[0], self.next.v_base[0], self.next.z[0]);
-        let mesh = self.mesh_eval(&drive, q_base0, hh * z0, f_prev, v_base0 - (h * z0) * f_prev);
+        let mesh = self.mesh_eval(
+            &drive,
+            q_base0,
+            hh * z0,
+            f_prev,
+            v_base0 - (h * z0) * f_prev,
+        );
         let pre = &self.next;
         let k = mesh.stiffness;
         let c = self.mesh_damping;

@@ -199,3 +199,94 @@ fn housing_spectrum_has_mesh_lines_and_a_pinion_crack_adds_shaft_sidebands() {
         );
     }
 }
+
+/// DTE and mesh force of the seed pair with a 3 mm crack on pinion tooth 0 (table period one
+/// pinion revolution) at 1500 rpm, 20 kHz, friction `mu`, over 0.2 s; through the table itself
+/// or through `MeshTable::at` behind a closure.
+fn cracked_run(mu: f64, through_closure: bool) -> Vec<(f64, f64)> {
+    use gearcm::dynamics::{ClosureMesh, MeshExcitation};
+    let mut spec = seed_000_pair();
+    spec.faults.push(gearcm::geometry::Fault {
+        kind: gearcm::geometry::FaultKind::RootCrack {
+            depth_m: 3e-3,
+            angle_rad: 45f64.to_radians(),
+        },
+        member: gearcm::geometry::Member::Pinion,
+        tooth: 0,
+    });
+    let (pair, _) = PairGeometry::new(spec).unwrap();
+    let mut params = SpurPairParams::seed_000(1e3, 0.07, mu);
+    params.pitch_point_roll_m = pair.pitch_point_m;
+    let load_n = GEAR_TORQUE_NM / pair.gear.base_radius_m;
+    let table = MeshTable::new(&MeshModel::new(pair, Quadrature::default()), 128, load_n).unwrap();
+    let drive = OperatingProfile::new(
+        SpeedProfile::Constant { speed_rpm: 1500.0 },
+        TorqueProfile::Constant {
+            torque_nm: GEAR_TORQUE_NM,
+        },
+    )
+    .unwrap();
+    let model = SpurPairModel::new(params).unwrap();
+    let config = SimulatorConfig::new(20_000.0);
+    let samples = 4000;
+    let collect = |step: &mut dyn FnMut() -> gearcm::dynamics::Sample| {
+        (0..samples)
+            .map(|_| {
+                let s = step();
+                (s.dte_m, s.mesh_force_n)
+            })
+            .collect::<Vec<_>>()
+    };
+    if through_closure {
+        let (mean, max) = (table.mean_n_per_m(), table.max_n_per_m());
+        let closure = ClosureMesh::new(move |theta| MeshExcitation::at(&table, theta), mean, max)
+            .unwrap()
+            .with_pinion_teeth(22);
+        let mut sim = Simulator::new(model, closure, drive, config).unwrap();
+        collect(&mut || sim.step())
+    } else {
+        let mut sim = Simulator::new(model, table, drive, config).unwrap();
+        collect(&mut || sim.step())
+    }
+}
+
+#[test]
+fn the_simulators_copy_of_a_mesh_table_gives_what_the_table_gives() {
+    // The simulator copies a MeshTable (friction terms worked out per row, the angle located
+    // from the reference angle off the state's chain). The reference is the table's own
+    // `MeshTable::at` behind a ClosureMesh, which the simulator can only call. The two locate
+    // the angle with different roundings (a few 1e-16 rad), so the runs agree to rounding
+    // (measured: 2e-13 of the DTE range, 7e-13 of the force range over 0.2 s): 1e-9
+    // of the DTE and force ranges leaves six orders of margin above that, while a wrong row,
+    // fraction or friction term moves them by far more (friction alone: the check below).
+    let ours = cracked_run(0.05, false);
+    let reference = cracked_run(0.05, true);
+    let frictionless = cracked_run(0.0, false);
+    let range = |v: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+        let (lo, hi) = v
+            .iter()
+            .map(pick)
+            .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        hi - lo
+    };
+    let largest_gap = |a: &[(f64, f64)], b: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (pick(x) - pick(y)).abs())
+            .fold(0.0, f64::max)
+    };
+    for (name, pick) in [
+        ("dte", (|s: &(f64, f64)| s.0) as fn(&(f64, f64)) -> f64),
+        ("force", |s: &(f64, f64)| s.1),
+    ] {
+        let scale = range(&reference, pick);
+        let gap = largest_gap(&ours, &reference, pick);
+        assert!(gap <= 1e-9 * scale, "{name}: gap {gap:e}, range {scale:e}");
+        // The comparison can fail: leaving out friction moves the run by more than 1e-4.
+        let friction_gap = largest_gap(&frictionless, &reference, pick);
+        assert!(
+            friction_gap > 1e-4 * scale,
+            "{name}: friction gap {friction_gap:e}"
+        );
+    }
+}
