@@ -787,15 +787,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let t_g = drive.load_torque_nm;
         // Feed-forward input torque minus the reference inertial load on the pinion, and the
         // load plus the reference inertial load on the gear.
-        let f = [
+        [
             t_g * rho + p.gear_inertia_kg_m2 * rho * rho * alpha,
             -t_g - p.gear_inertia_kg_m2 * rho * alpha,
             0.0,
             0.0,
             0.0,
             0.0,
-        ];
-        f
+        ]
     }
 
     /// The mesh at pinion angle `theta_ref + phi_base - phi_slope F`.
@@ -976,6 +975,8 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         // The coordinates, off the force's chain: this step's predictors, free-flight
         // acceleration and the parts of the next predictors.
         let next = &mut self.next;
+        // One index runs through ten arrays of the coordinates.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..DOF {
             let qp = next.q_base[i] - (hh * next.z[i]) * f_prev;
             let vp = next.v_base[i] - (h * next.z[i]) * f_prev;
