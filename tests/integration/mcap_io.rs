@@ -870,6 +870,85 @@ fn message_encoding_is_packed_protobuf() {
 }
 
 #[test]
+fn written_messages_are_prost_encodings_of_the_samples() {
+    // Reference: prost's `Message::encode`, an implementation of the protobuf encoding
+    // independent of the writer's (which encodes the samples straight into its buffer). Every
+    // message in the file must be byte for byte prost's encoding of the block it decodes to,
+    // and the blocks of a channel must hold, in order and bit for bit, the samples written
+    // (f64 rounded to nearest f32 by `as`), without those of the calls refused.
+    let dir = test_dir("prost_bytes");
+    let path = dir.join("run.mcap");
+    // 8,192 samples a message: up to 9,215 left at the end, so a final split occurs; the
+    // writer's buffer holds 2 (8,192 + 1,024) = 18,432 samples, so 25,000 exceeds it.
+    let block_len = 8192;
+    let options = LogWriterOptions::new(block_len, 0).unwrap();
+    let mut writer = LogWriter::create(&path, &metadata(), options).unwrap();
+    let long_unit = format!("m/s^2{}", "_".repeat(150)); // a two-byte length varint
+    let a = writer
+        .add_channel("/vibration/a", "m/s^2", 25_600.0)
+        .unwrap();
+    let b = writer.add_channel("/dte", &long_unit, 1_000.5).unwrap();
+    // 65,868 = 1,024 + 7 * 8,192 + 7,500: 8,524 samples left at the end (two messages of 4,262);
+    // 30,000 leaves 5,424 (one message).
+    let samples_a = random_finite_f32(21, 65_868);
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    let samples_b: Vec<f64> = (0..30_000).map(|_| rng.random_range(-1e-4..1e-4)).collect();
+    let pieces = [1, 777, 4096, 10_240, 25_000, 5000, 18_431];
+    let (mut at_a, mut at_b) = (0, 0);
+    for round in 0.. {
+        let len = pieces[round % pieces.len()];
+        if at_a == samples_a.len() && at_b == samples_b.len() {
+            break;
+        }
+        let end_a = (at_a + len).min(samples_a.len());
+        writer.write_samples(a, &samples_a[at_a..end_a]).unwrap();
+        at_a = end_a;
+        if round == 3 {
+            // Refused calls, one larger than the buffer and one within it: the index is the
+            // bad sample's in its channel, and nothing of either call is kept.
+            let held = writer.buffered_samples();
+            for (len, bad_at) in [(25_000, 24_321), (100, 7)] {
+                let mut bad = samples_b[..len].to_vec();
+                bad[bad_at] = f64::NAN;
+                match writer.write_samples(b, &bad) {
+                    Err(McapError::NonFiniteSample { index, .. }) => {
+                        assert_eq!(index, (at_b + bad_at) as u64);
+                    }
+                    other => panic!("expected NonFiniteSample, got {other:?}"),
+                }
+                assert_eq!(writer.buffered_samples(), held);
+            }
+        }
+        let end_b = (at_b + len).min(samples_b.len());
+        writer.write_samples(b, &samples_b[at_b..end_b]).unwrap();
+        at_b = end_b;
+    }
+    writer.finish().unwrap();
+
+    let bytes = std::fs::read(&path).unwrap();
+    let mut read: BTreeMap<String, (Vec<f32>, Vec<usize>)> = BTreeMap::new();
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        let block = VibrationBlock::decode(&message.data[..]).unwrap();
+        assert_eq!(block.encode_to_vec(), message.data.as_ref());
+        let (samples, lens) = read.entry(message.channel.topic.clone()).or_default();
+        assert_eq!(block.first_sample_index, samples.len() as u64);
+        lens.push(block.samples.len());
+        samples.extend(block.samples);
+    }
+    let expected_b: Vec<f32> = samples_b.iter().map(|&v| v as f32).collect();
+    assert_eq!(bits(&read["/vibration/a"].0), bits(&samples_a));
+    assert_eq!(bits(&read["/dte"].0), bits(&expected_b));
+    // Message lengths from the rules of `LogWriter`: full messages, then the remainder
+    // (8,524 is over 8,192, so it is halved).
+    assert_eq!(
+        read["/vibration/a"].1,
+        [[8192; 7].as_slice(), &[4262, 4262]].concat()
+    );
+    assert_eq!(read["/dte"].1, [[8192; 3].as_slice(), &[5424]].concat());
+}
+
+#[test]
 fn python_reader_reads_gearcm_log() {
     let Some(python) = crate::support::reference_python("python_reader_reads_gearcm_log") else {
         return;
@@ -1086,7 +1165,7 @@ fn one_gigabyte_log_streams_in_bounded_memory() {
     assert!(file_bytes > 1_000_000_000);
     assert_eq!(read_samples, (channels * per_channel) as u64);
     assert_eq!(read_sum, written_sum);
-    // Bound: the writer holds 4 · (4,096 + 1,024) samples, the mcap crate's chunk state and
+    // Bound: the writer holds 4 buffers of 2 · (4,096 + 1,024) samples, the mcap crate's chunk state and
     // 256 KiB of write buffer; the reader one decompressed chunk (~1 MiB) and one message; the
     // test binary itself starts at about 10 MB. 128 MiB leaves room for the allocator and is an
     // eighth of the file: a reader or writer that kept the log in memory would exceed it.

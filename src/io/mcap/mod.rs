@@ -28,8 +28,9 @@
 //!
 //! # Memory
 //!
-//! The writer holds at most `block_len + MIN_BLOCK_LEN` samples per channel
-//! ([`LogWriter::buffered_samples`]) plus the mcap crate's state of the open chunk (the lz4
+//! The writer keeps at most `block_len + MIN_BLOCK_LEN` samples per channel between calls
+//! ([`LogWriter::buffered_samples`]), in a buffer of twice that many samples per channel
+//! allocated once, plus the mcap crate's state of the open chunk (the lz4
 //! stream buffer and the chunk's message index; the compressed bytes go to the file as they
 //! come) and one chunk index entry per chunk written (about 100 bytes per MiB of samples). The
 //! reader holds one decompressed chunk (about 1 MiB; its CRC is checked before any of its

@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 
 use ::mcap::Writer;
 use ::mcap::records::{MessageHeader, Metadata};
-use prost::Message as _;
+use prost::encoding::{WireType, encode_key, encode_varint};
 
-use super::schema::{self, MESSAGE_ENCODING, SCHEMA_ENCODING, SCHEMA_NAME, VibrationBlock};
+use super::schema::{self, MESSAGE_ENCODING, SCHEMA_ENCODING, SCHEMA_NAME};
 use super::{
     DEFAULT_BLOCK_LEN, LogMetadata, MAX_BLOCK_LEN, METADATA_NAME, MIN_BLOCK_LEN, McapError,
     RESERVED_METADATA_KEYS, Sample, create_mcap, gearcm_record, sample_time_ns,
@@ -92,16 +92,132 @@ pub struct ChannelSummary {
     pub messages: u64,
 }
 
+/// Samples a channel's buffer holds, in units of `block_len + MIN_BLOCK_LEN` (the most a
+/// channel keeps between calls). Room beyond one such unit lets several messages be cut from
+/// the buffer before what is left of it has to be moved back to its start.
+const BUFFER_UNITS: usize = 2;
+
+/// Bytes before the first pending sample of a channel's buffer kept free for the fields that
+/// precede the samples in a message: field 1 (key and a varint of up to 10 bytes), the
+/// channel's fixed fields 2 and 3, and the key and length varint of field 4.
+fn head_room(fixed_fields: &[u8]) -> usize {
+    1 + 10 + fixed_fields.len() + 1 + 10
+}
+
+/// Fields 2 (`sample_rate_hz`, fixed64) and 3 (`unit`, length-delimited) of every
+/// `gearcm.VibrationBlock` of a channel, encoded once, as `prost` encodes them: a field that
+/// holds its default (0.0, "") is left out, as proto3 has it.
+fn encode_fixed_fields(sample_rate_hz: f64, unit: &str) -> Vec<u8> {
+    let mut out = Vec::with_capacity(1 + 8 + 1 + 10 + unit.len());
+    if sample_rate_hz != 0.0 {
+        encode_key(2, WireType::SixtyFourBit, &mut out);
+        out.extend_from_slice(&sample_rate_hz.to_le_bytes());
+    }
+    if !unit.is_empty() {
+        encode_key(3, WireType::LengthDelimited, &mut out);
+        encode_varint(unit.len() as u64, &mut out);
+        out.extend_from_slice(unit.as_bytes());
+    }
+    out
+}
+
+/// Appends to `out` what precedes the samples in the encoding of a `gearcm.VibrationBlock` of
+/// `n` samples starting at `first_sample_index`: field 1 (left out when 0), the channel's
+/// `fixed_fields` ([`encode_fixed_fields`]) and the key and byte length (`4 n`) of the packed
+/// field 4 (left out when `n` is 0). Followed by the `n` samples as little-endian `f32`
+/// ([`encode_samples`]), this is byte for byte what `prost::Message::encode` writes for the
+/// same block: fields in number order, proto3 defaults omitted, `repeated float` packed.
+fn encode_block_head(first_sample_index: u64, fixed_fields: &[u8], n: usize, out: &mut Vec<u8>) {
+    if first_sample_index != 0 {
+        encode_key(1, WireType::Varint, out);
+        encode_varint(first_sample_index, out);
+    }
+    out.extend_from_slice(fixed_fields);
+    if n > 0 {
+        encode_key(4, WireType::LengthDelimited, out);
+        encode_varint(4 * n as u64, out);
+    }
+}
+
+/// Writes `samples` rounded to `f32` into `out` (`4 samples.len()` bytes) as little-endian
+/// `f32`, the packed encoding of a `repeated float`. In the same pass checks that every value
+/// is finite as `f32`; if one is not, returns the position of the first such sample (and `out`
+/// holds garbage).
+fn encode_samples<S: Sample>(samples: &[S], out: &mut [u8]) -> Result<(), usize> {
+    debug_assert_eq!(out.len(), 4 * samples.len());
+    // No early exit, so that the loop vectorises; the position is searched only on failure.
+    let mut bad = false;
+    for (bytes, sample) in out.chunks_exact_mut(4).zip(samples) {
+        let value = sample.to_f32();
+        bad |= !value.is_finite();
+        bytes.copy_from_slice(&value.to_le_bytes());
+    }
+    if !bad {
+        return Ok(());
+    }
+    match samples.iter().position(|s| !s.to_f32().is_finite()) {
+        Some(position) => Err(position),
+        None => unreachable!("the pass above found a sample that is not finite"),
+    }
+}
+
+/// Position of the first sample that is not finite as `f32`, if any.
+fn first_non_finite<S: Sample>(samples: &[S]) -> Option<usize> {
+    // One pass without an early exit (it vectorises); the position only when one is bad.
+    let any_bad = samples
+        .iter()
+        .fold(false, |bad, s| bad | !s.to_f32().is_finite());
+    any_bad
+        .then(|| samples.iter().position(|s| !s.to_f32().is_finite()))
+        .flatten()
+}
+
 /// The state of one channel: its samples not yet written and its counters.
+///
+/// The pending samples sit in `buffer` already encoded as the packed field 4 of a message
+/// (little-endian `f32`), from byte `start` on. A message is cut from their front by writing
+/// its preceding fields into the bytes just before `start` (samples already written, or the
+/// head room) and handing that one slice to the mcap writer; `start` then moves past the
+/// message's samples. Only when the samples of a call do not fit behind the pending ones is
+/// what is pending moved back to the start of the buffer.
 struct ChannelState {
     mcap_id: u16,
     topic: String,
-    /// Samples waiting for a message; `pending[0]` has index `next_index`.
-    pending: Vec<f32>,
+    sample_rate_hz: f64,
+    /// Fields 2 and 3 of every message of the channel ([`encode_fixed_fields`]).
+    fixed_fields: Vec<u8>,
+    /// Free bytes kept before the samples ([`head_room`]); `start >= head` always.
+    head: usize,
+    /// `head` bytes, then room for `BUFFER_UNITS · (block_len + MIN_BLOCK_LEN)` samples.
+    buffer: Vec<u8>,
+    /// Byte offset in `buffer` of the first pending sample, the one of index `next_index`.
+    start: usize,
+    /// Samples pending (not yet written), from `start` on.
+    pending: usize,
     next_index: u64,
     sequence: u32,
-    /// Reused message, so that writing a block allocates nothing.
-    block: VibrationBlock,
+}
+
+impl ChannelState {
+    /// Samples the buffer holds at most.
+    fn buffer_samples(&self) -> usize {
+        (self.buffer.len() - self.head) / 4
+    }
+
+    /// Encodes `samples` behind the pending ones (at most `buffer_samples() - pending`), moving
+    /// the pending samples to the start of the buffer first if they would not fit. A sample not
+    /// finite as `f32` leaves the pending samples as they were and gives its position.
+    fn append<S: Sample>(&mut self, samples: &[S]) -> Result<(), usize> {
+        let mut end = self.start + 4 * self.pending;
+        if end + 4 * samples.len() > self.buffer.len() {
+            self.buffer.copy_within(self.start..end, self.head);
+            self.start = self.head;
+            end = self.start + 4 * self.pending;
+        }
+        encode_samples(samples, &mut self.buffer[end..end + 4 * samples.len()])?;
+        self.pending += samples.len();
+        Ok(())
+    }
 }
 
 /// Streams sampled channels into a gearcm MCAP log.
@@ -109,8 +225,10 @@ struct ChannelState {
 /// The log is written to a temporary file next to `path` and renamed onto `path` by
 /// [`finish`](Self::finish); dropping the writer without `finish` removes the temporary file
 /// and leaves nothing under `path`. Samples are buffered per channel and written in messages of
-/// `block_len` samples; the buffer never holds more than `block_len + MIN_BLOCK_LEN` samples a
-/// channel, so memory does not grow with the length of the log.
+/// `block_len` samples; between calls no more than `block_len + MIN_BLOCK_LEN` samples a channel
+/// are pending, in a buffer of twice that size allocated once, so memory does not grow with the
+/// length of the log. The samples are encoded once, straight into that buffer, as the packed
+/// field of the messages they will be written in.
 ///
 /// The last message of a channel takes the remainder, merged with the message before it when
 /// the remainder alone would be shorter than [`MIN_BLOCK_LEN`] (and split into two halves if
@@ -144,8 +262,8 @@ pub struct LogWriter {
     options: LogWriterOptions,
     channels: Vec<ChannelState>,
     metadata_names: Vec<String>,
-    /// Reused encoding buffer of one message.
-    encoded: Vec<u8>,
+    /// Reused buffer of the fields before the samples of one message.
+    head: Vec<u8>,
 }
 
 impl LogWriter {
@@ -190,7 +308,7 @@ impl LogWriter {
             options,
             channels: Vec::new(),
             metadata_names: vec![METADATA_NAME.to_string()],
-            encoded: Vec::with_capacity(options.block_len * 5 + 64),
+            head: Vec::new(),
         })
     }
 
@@ -258,18 +376,20 @@ impl LogWriter {
                 path: self.path.clone(),
                 source,
             })?;
+        let fixed_fields = encode_fixed_fields(sample_rate_hz, unit);
+        let head = head_room(&fixed_fields);
+        let samples = BUFFER_UNITS * (self.options.block_len + MIN_BLOCK_LEN);
         self.channels.push(ChannelState {
             mcap_id,
             topic: topic.to_string(),
-            pending: Vec::with_capacity(self.options.block_len + MIN_BLOCK_LEN),
+            sample_rate_hz,
+            fixed_fields,
+            head,
+            buffer: vec![0; head + 4 * samples],
+            start: head,
+            pending: 0,
             next_index: 0,
             sequence: 0,
-            block: VibrationBlock {
-                first_sample_index: 0,
-                sample_rate_hz,
-                unit: unit.to_string(),
-                samples: Vec::with_capacity(MAX_BLOCK_LEN),
-            },
         });
         Ok(ChannelHandle(self.channels.len() - 1))
     }
@@ -289,20 +409,19 @@ impl LogWriter {
                 channels: self.channels.len(),
             });
         };
-        // One pass without an early exit (it vectorises); the position only when one is bad.
-        let any_bad = samples
-            .iter()
-            .fold(false, |bad, s| bad | !s.to_f32().is_finite());
-        if let Some(position) = any_bad
-            .then(|| samples.iter().position(|s| !s.to_f32().is_finite()))
-            .flatten()
-        {
-            return Err(McapError::NonFiniteSample {
-                path: self.path.clone(),
+        let non_finite =
+            |path: &Path, state: &ChannelState, position: usize| McapError::NonFiniteSample {
+                path: path.to_path_buf(),
                 topic: state.topic.clone(),
-                index: state.next_index + state.pending.len() as u64 + position as u64,
+                index: state.next_index + state.pending as u64 + position as u64,
                 value: samples[position].to_f64(),
-            });
+            };
+        // Samples that fit in the buffer are checked while they are encoded into it; more are
+        // checked first, since part of them is written before the rest is encoded.
+        if samples.len() > state.buffer_samples() - state.pending
+            && let Some(position) = first_non_finite(samples)
+        {
+            return Err(non_finite(&self.path, state, position));
         }
         let block_len = self.options.block_len;
         // A full message is written only once MIN_BLOCK_LEN samples follow it, so that the
@@ -311,11 +430,16 @@ impl LogWriter {
         let mut rest = samples;
         while !rest.is_empty() {
             let state = &mut self.channels[channel.0];
-            let room = capacity - state.pending.len();
+            // pending < capacity here and the buffer holds 2 capacity: room for a sample at least.
+            let room = state.buffer_samples() - state.pending;
             let (now, later) = rest.split_at(room.min(rest.len()));
-            state.pending.extend(now.iter().map(|s| s.to_f32()));
+            if let Err(position) = state.append(now) {
+                // Only reachable on the first pass with all of `samples` (the others were
+                // checked): nothing of the call was kept.
+                return Err(non_finite(&self.path, &self.channels[channel.0], position));
+            }
             rest = later;
-            if state.pending.len() == capacity {
+            while self.channels[channel.0].pending >= capacity {
                 self.emit(channel.0, block_len)?;
             }
         }
@@ -325,7 +449,7 @@ impl LogWriter {
     /// Samples held in memory, not yet written, over all channels. Never more than
     /// `channels · (block_len + MIN_BLOCK_LEN)`.
     pub fn buffered_samples(&self) -> usize {
-        self.channels.iter().map(|c| c.pending.len()).sum()
+        self.channels.iter().map(|c| c.pending).sum()
     }
 
     /// Adds a further metadata record (for example run statistics known only at the end). Its
@@ -359,7 +483,7 @@ impl LogWriter {
     /// renames the temporary file onto the final path.
     pub fn finish(mut self) -> Result<LogSummary, McapError> {
         for index in 0..self.channels.len() {
-            let remaining = self.channels[index].pending.len();
+            let remaining = self.channels[index].pending;
             if remaining == 0 {
                 continue;
             }
@@ -429,23 +553,22 @@ impl LogWriter {
             unreachable!("the mcap writer is present until finish or drop");
         };
         let state = &mut self.channels[index];
+        debug_assert!(n <= state.pending);
         let first = state.next_index;
         let log_time = start_time_ns
-            .checked_add(sample_time_ns(first, state.block.sample_rate_hz))
+            .checked_add(sample_time_ns(first, state.sample_rate_hz))
             .ok_or_else(|| McapError::TimeOverflow {
                 path: self.path.clone(),
                 topic: state.topic.clone(),
                 index: first,
                 start_time_ns,
             })?;
-        state.block.first_sample_index = first;
-        state.block.samples.clear();
-        state.block.samples.extend_from_slice(&state.pending[..n]);
-        self.encoded.clear();
-        if state.block.encode(&mut self.encoded).is_err() {
-            // A Vec grows as needed; `encode` only fails on a buffer of fixed size.
-            unreachable!("encoding into a Vec cannot run out of space");
-        }
+        self.head.clear();
+        encode_block_head(first, &state.fixed_fields, n, &mut self.head);
+        // start >= state.head >= self.head.len(): the bytes before `start` are free.
+        let begin = state.start - self.head.len();
+        let end = state.start + 4 * n;
+        state.buffer[begin..state.start].copy_from_slice(&self.head);
         let header = MessageHeader {
             channel_id: state.mcap_id,
             sequence: state.sequence,
@@ -453,12 +576,13 @@ impl LogWriter {
             publish_time: log_time,
         };
         writer
-            .write_to_known_channel(&header, &self.encoded)
+            .write_to_known_channel(&header, &state.buffer[begin..end])
             .map_err(|source| McapError::Write {
                 path: self.path.clone(),
                 source,
             })?;
-        state.pending.drain(..n);
+        state.pending -= n;
+        state.start = if state.pending == 0 { state.head } else { end };
         state.next_index += n as u64;
         state.sequence += 1;
         Ok(())
@@ -472,5 +596,98 @@ impl Drop for LogWriter {
             // the temporary file, which removes it.
             drop(writer.into_inner());
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use prost::Message as _;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::{encode_block_head, encode_fixed_fields, encode_samples, head_room};
+    use crate::io::mcap::VibrationBlock;
+
+    /// The hand encoding of a block: its head, then its samples.
+    fn hand_encoded<S: super::Sample>(first: u64, rate: f64, unit: &str, samples: &[S]) -> Vec<u8> {
+        let fixed = encode_fixed_fields(rate, unit);
+        let mut out = Vec::new();
+        encode_block_head(first, &fixed, samples.len(), &mut out);
+        assert!(
+            out.len() <= head_room(&fixed),
+            "head longer than the room kept for it"
+        );
+        let at = out.len();
+        out.resize(at + 4 * samples.len(), 0);
+        encode_samples(samples, &mut out[at..]).unwrap();
+        out
+    }
+
+    #[test]
+    fn hand_encoding_is_prost_encoding() {
+        // Reference: prost's derived `Message::encode` of the same `VibrationBlock`, an
+        // independent implementation of the protobuf encoding. Exact byte equality.
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut pool: Vec<f32> = Vec::new();
+        while pool.len() < 8192 {
+            let value = f32::from_bits(rng.random::<u32>());
+            if value.is_finite() {
+                pool.push(value);
+            }
+        }
+        pool[..6].copy_from_slice(&[0.0, -0.0, f32::MIN_POSITIVE, 1e-45, f32::MAX, f32::MIN]);
+        let long_unit = "m".repeat(200); // length varint of two bytes
+        // Lengths 0 and 1, around the one-to-two-byte length varint (4 n = 128 at n = 32), the
+        // two-to-three-byte one (4 n = 16,384 at n = 4,096), and the block limits.
+        let lens = [0, 1, 2, 31, 32, 33, 1024, 4095, 4096, 8192];
+        // 0 leaves field 1 out; 127 / 128 and 2^35 cross varint lengths; u64::MAX takes 10.
+        let firsts = [0, 1, 127, 128, 300, 1 << 35, u64::MAX];
+        // 0.0 and -0.0 are proto3 defaults (left out); NaN is not (prost compares with 0.0).
+        let rates = [25_600.0, 1.0, 0.0, -0.0, f64::NAN, 1e-300];
+        let units = ["m/s^2", "", "V", long_unit.as_str()];
+        for &n in &lens {
+            for &first in &firsts {
+                for &rate in &rates {
+                    for &unit in &units {
+                        let block = VibrationBlock {
+                            first_sample_index: first,
+                            sample_rate_hz: rate,
+                            unit: unit.to_string(),
+                            samples: pool[..n].to_vec(),
+                        };
+                        assert_eq!(
+                            hand_encoded(first, rate, unit, &pool[..n]),
+                            block.encode_to_vec(),
+                            "n {n}, first {first}, rate {rate}, unit {unit:?}"
+                        );
+                    }
+                }
+            }
+        }
+        // f64 samples are rounded to f32 as `as` rounds (to nearest, ties to even).
+        let wide: Vec<f64> = (0..777).map(|_| rng.random_range(-1e3..1e3)).collect();
+        let block = VibrationBlock {
+            first_sample_index: 4096,
+            sample_rate_hz: 51_200.0,
+            unit: "N".into(),
+            samples: wide.iter().map(|&v| v as f32).collect(),
+        };
+        assert_eq!(
+            hand_encoded(4096, 51_200.0, "N", &wide),
+            block.encode_to_vec()
+        );
+    }
+
+    #[test]
+    fn encode_samples_gives_the_first_non_finite_position() {
+        // Expected: the position where the bad values were put.
+        let mut samples = vec![1.0_f64; 100];
+        samples[70] = f64::NAN;
+        samples[41] = 1e39; // beyond f32::MAX: infinite as f32
+        samples[90] = f64::NEG_INFINITY;
+        let mut out = vec![0; 400];
+        assert_eq!(encode_samples(&samples, &mut out), Err(41));
+        assert_eq!(encode_samples(&[f32::INFINITY], &mut out[..4]), Err(0));
+        assert_eq!(encode_samples::<f32>(&[], &mut out[..0]), Ok(()));
     }
 }
