@@ -273,17 +273,48 @@ fn turn_fraction(x: f64) -> f64 {
     }
 }
 
+/// `2^52`: from there on every `f64` is an integer, and below it `(x + 2^52) - 2^52` is `x`
+/// rounded to the nearest integer.
+const TWO_POW_52: f64 = 4_503_599_627_370_496.0;
+
 /// The tachometer pulse train of a block: high while the pinion's marker (angle 0 mod 2 pi)
-/// is within the first [`TACHO_DUTY`] of a revolution.
-fn tacho_train(block: &Block, out: &mut Vec<f64>) {
-    out.clear();
-    out.extend(block.pinion_angle_rad.iter().map(|a| {
-        if turn_fraction(a / TAU) < TACHO_DUTY {
+/// is within the first [`TACHO_DUTY`] of a revolution, i.e. while the fraction of a turn
+/// [`turn_fraction`]`(angle / 2 pi) < TACHO_DUTY`.
+///
+/// When every angle lies in `0 <= angle < 2^52` rad (as in any run), so that every turn count
+/// `x = angle / 2 pi` lies in `0 <= x < 2^52`, the fraction is taken without integer conversion
+/// or branch, so that the loop vectorises: `n = (x + 2^52) - 2^52` is `x` rounded to the nearest
+/// integer (exact: the spacing of `f64` in `[2^52, 2^53)` is 1), `floor(x) = n - 1` if `n > x`
+/// else `n`, and `x - floor(x)` is exact, the same value as [`turn_fraction`]. Otherwise the
+/// block is done with [`turn_fraction`].
+fn tacho_train(pinion_angle_rad: &[f64], out: &mut Vec<f64>) {
+    let level = |fraction: f64| {
+        if fraction < TACHO_DUTY {
             TACHO_HIGH_V
         } else {
             0.0
         }
-    }));
+    };
+    out.clear();
+    // `angle / 2 pi <= angle` for angle >= 0 (rounding is monotonic), so x < 2^52 too. One pass
+    // without an early exit, so that it vectorises.
+    let in_range = pinion_angle_rad
+        .iter()
+        .fold(true, |ok, a| ok & (0.0..TWO_POW_52).contains(a));
+    if in_range {
+        out.extend(pinion_angle_rad.iter().map(|a| {
+            let x = a / TAU;
+            let nearest = (x + TWO_POW_52) - TWO_POW_52;
+            let floor = if nearest > x { nearest - 1.0 } else { nearest };
+            level(x - floor)
+        }));
+    } else {
+        out.extend(
+            pinion_angle_rad
+                .iter()
+                .map(|a| level(turn_fraction(a / TAU))),
+        );
+    }
 }
 
 /// Geometry warnings already said (text), so a sweep of many runs says each once.
@@ -319,7 +350,7 @@ pub(crate) fn execute(input: &RunInput, label: &str, out: &Path) -> CliResult<Ru
     while done < prepared.samples {
         let len = (prepared.samples - done).min(BLOCK_LEN as u64) as usize;
         prepared.generator.next_block(&mut block, len);
-        tacho_train(&block, &mut train);
+        tacho_train(&block.pinion_angle_rad, &mut train);
         writer
             .write_samples(accel, &block.accel_m_per_s2)
             .with_context(ctx)?;
@@ -439,9 +470,66 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
 
 #[cfg(test)]
 mod tests {
-    use super::turn_fraction;
+    use std::f64::consts::TAU;
+
+    use super::{TACHO_DUTY, TACHO_HIGH_V, tacho_train, turn_fraction};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// The pulse train from the standard library's exact remainder, sample by sample.
+    fn reference_train(angles: &[f64]) -> Vec<f64> {
+        angles
+            .iter()
+            .map(|a| {
+                if (a / TAU).rem_euclid(1.0) < TACHO_DUTY {
+                    TACHO_HIGH_V
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn tacho_train_matches_rem_euclid_levels() {
+        // Reference: `rem_euclid` (exact) on every sample; the levels must agree everywhere,
+        // also where the fraction of a turn sits next to 0 or to TACHO_DUTY.
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut angles: Vec<f64> = (0..50_000).map(|_| rng.random_range(0.0..1e6)).collect();
+        for k in [0.0, 1.0, 2.0, 1e3, 123_456.0, 1e9, 7e14] {
+            for turns in [k, k + TACHO_DUTY] {
+                let a = turns * TAU;
+                let mut lo = a;
+                let mut hi = a;
+                for _ in 0..4 {
+                    lo = lo.next_down();
+                    hi = hi.next_up();
+                    // Below 0 (next to turn 0) belongs to the general path, checked below.
+                    angles.extend([lo, hi].into_iter().filter(|&x| x >= 0.0));
+                }
+                angles.push(a);
+            }
+        }
+        angles.extend([0.0, -0.0, 4.5e15, super::TWO_POW_52.next_down()]);
+        // All within 0..2^52 rad: this block takes the vectorised path.
+        assert!(angles.iter().all(|a| (0.0..super::TWO_POW_52).contains(a)));
+        let mut train = Vec::new();
+        tacho_train(&angles, &mut train);
+        assert_eq!(train, reference_train(&angles));
+        // A block with angles outside 0..2^52 rad takes the general path for all its samples.
+        let mut odd = angles[..1000].to_vec();
+        odd.extend([
+            -1.0,
+            -TAU * 0.01,
+            -1e-300,
+            2.8e16,
+            1e20,
+            f64::NAN,
+            f64::INFINITY,
+        ]);
+        tacho_train(&odd, &mut train);
+        assert_eq!(train, reference_train(&odd));
+    }
 
     #[test]
     fn turn_fraction_is_rem_euclid_bit_for_bit() {
