@@ -242,6 +242,7 @@ fn model_baseline(
             gear_text: loaded.gear.text.clone(),
             spec: loaded.gear.spec.clone(),
             overrides: json!({ "model_baseline_run": i }),
+            integrator: Default::default(),
         };
         let out = dir.join(format!("model-{i:03}.mcap"));
         execute(&input, "healthy", &out)

@@ -395,6 +395,7 @@ fn point_input(
         gear_text: base.gear.text.clone(),
         spec,
         overrides: json!({ "sweep": sweep.name, "point": point, "seed": seed }),
+        integrator: Default::default(),
     };
     Ok((input, label))
 }

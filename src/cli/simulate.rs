@@ -47,7 +47,8 @@ pub const TACHO_HIGH_V: f64 = 5.0;
 #[command(
     after_help = "Examples:\n  gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --out healthy.mcap\n  \
 gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --pinion-shift 0.3 --seed 7 --out s03.mcap --json\n  \
-gearcm simulate --scenario datasets/scenarios/seed000-crack-2mm.toml --duration-s 1 --out crack.mcap"
+gearcm simulate --scenario datasets/scenarios/seed000-crack-2mm.toml --duration-s 1 --out crack.mcap\n  \
+gearcm simulate --scenario datasets/scenarios/seed000-healthy.toml --duration-s 2 --substeps 32 --out fine.mcap --json"
 )]
 pub struct Args {
     /// Scenario file (TOML).
@@ -68,9 +69,26 @@ pub struct Args {
     /// Override the duration (s).
     #[arg(long, allow_hyphen_values = true)]
     pub duration_s: Option<f64>,
+    /// Newmark sub-steps per sample instead of the step rule (convergence checks: the DTE
+    /// statistics of `--json` at 1, 2, 4, ... sub-steps).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub substeps: Option<u32>,
+    /// Newmark beta (gamma is 1/2): 1/12 Fox-Goodwin (the default, 0.0833...), 0.25 average
+    /// acceleration.
+    #[arg(long)]
+    pub newmark_beta: Option<f64>,
     /// Output MCAP log.
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// Integrator settings that replace the defaults of [`SimulatorConfig::new`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct IntegratorOverrides {
+    /// Sub-steps per sample instead of the step rule.
+    pub substeps: Option<u32>,
+    /// Newmark beta.
+    pub newmark_beta: Option<f64>,
 }
 
 /// Everything one run needs, after overrides: the scenario content, the gear text and spec.
@@ -88,6 +106,8 @@ pub(crate) struct RunInput {
     pub spec: PairSpec,
     /// What was overridden (metadata `config`, with the resolved scenario).
     pub overrides: serde_json::Value,
+    /// Integrator settings.
+    pub integrator: IntegratorOverrides,
 }
 
 /// What a finished run reports.
@@ -225,7 +245,12 @@ fn prepare(input: &RunInput) -> CliResult<Prepared> {
         .with_context(|| format!("{at}: mesh stiffness table"))?;
     let mean_stiffness_n_per_m = crate::dynamics::MeshExcitation::mean_stiffness_n_per_m(&table);
 
-    let simulator = Simulator::new(model, table, profile, SimulatorConfig::new(fs))
+    let mut config = SimulatorConfig::new(fs);
+    config.substeps_override = input.integrator.substeps;
+    if let Some(beta) = input.integrator.newmark_beta {
+        config.newmark_beta = beta;
+    }
+    let simulator = Simulator::new(model, table, profile, config)
         .with_context(|| format!("{at}: [dynamics]"))?;
     let substeps = simulator.substeps();
     let modes: Vec<StructuralMode> = sig
@@ -438,7 +463,13 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "damping_ratio": args.damping_ratio,
             "seed": args.seed,
             "duration_s": args.duration_s,
+            "substeps": args.substeps,
+            "newmark_beta": args.newmark_beta,
         }),
+        integrator: IntegratorOverrides {
+            substeps: args.substeps,
+            newmark_beta: args.newmark_beta,
+        },
     };
     let _span = tracing::info_span!("simulate", scenario = %args.scenario.display()).entered();
     let label = input.file.label.clone();

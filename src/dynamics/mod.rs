@@ -60,18 +60,41 @@
 //!
 //! # Integrator
 //!
-//! Newmark average acceleration (beta 1/4, gamma 1/2), fixed step, several sub-steps per
-//! output sample. Why: it is unconditionally stable for the linear part, so a stiff bearing or a
-//! large stiffness table cannot make it blow up; it conserves the energy of a linear undamped
-//! system exactly; its only error on a linear mode is a known period elongation
-//! `(2/(omega h)) atan(omega h/2)` (about `(omega h)^2/12`); and since bearings and masses are
-//! diagonal and the mesh couples through one vector, each step solves its 6x6 system by one
-//! Sherman-Morrison update at the cost of one explicit force evaluation. The step h is the
-//! output period divided by the smallest whole number of sub-steps with
-//! `omega_max h <= sqrt(12 max_period_error)` (omega_max the highest natural frequency at the
-//! largest mesh stiffness) and at least `min_steps_per_mesh_period` steps per mesh period at top
-//! speed. The stiffness is read at the predicted pinion angle of the end of each step; contact
-//! loss is an active-set choice per step.
+//! Newmark with gamma 1/2 and beta 1/12 (Fox-Goodwin), fixed step, a whole number of sub-steps
+//! per output sample. Why:
+//! - Its error on a linear undamped mode is a period error of about `-(omega h)^4 / 480`
+//!   (fourth order; [`newmark_period_error`] gives it exactly), against `(omega h)^2 / 12` for
+//!   average acceleration (beta 1/4). For the seed 000 pair at 50 kHz one step per sample puts
+//!   the highest modes (pinion bearings, 9 to 10 kHz) within 0.6 %; average acceleration needs
+//!   four steps per sample for 1 %.
+//! - A step costs the same for any beta: since bearings and masses are diagonal and the mesh
+//!   couples through one vector, each step solves its 6x6 system by one Sherman-Morrison update
+//!   at the cost of one explicit force evaluation.
+//! - With gamma 1/2 it adds no numerical damping and conserves, on a linear undamped system,
+//!   the energy `E + 1/2 (beta - 1/4) h^2 a^T M a` exactly.
+//! - The price: it is stable only for `omega h < sqrt(6)`. The step rule keeps the highest mode
+//!   at the largest stiffness within 80 % of that and within the period error, and the
+//!   linearised model is checked for growing modes first. Beta 1/4, unconditionally stable,
+//!   remains a setting ([`SimulatorConfig::newmark_beta`]).
+//!
+//! The step h is the output period divided by the smallest whole number of sub-steps with the
+//! period error [`newmark_period_error`] of the highest natural frequency at the largest mesh
+//! stiffness within `max_period_error` (1 %), and at least `min_steps_per_mesh_period` steps
+//! per mesh period at top speed. The stiffness is read at the predicted pinion angle of the end
+//! of each step; contact loss is an active-set choice per step.
+//!
+//! What limits the accuracy at one step per sample is not the period error but the stiffness
+//! jumps at the start and end of double contact, which a step samples once: their mesh
+//! harmonics above half the step rate fold onto frequencies that are not mesh harmonics. So a
+//! tabulated mesh is averaged over the angle of one step
+//! ([`SimulatorConfig::average_table_over_step`]). On the seed 000 pair
+//! (`datasets/scenarios/seed000-healthy.toml`, 2 s, `gearcm simulate --json --substeps N`),
+//! one step per sample puts the DTE RMS within 0.03 % of its value at 32 sub-steps, the
+//! standard deviation within 0.2 % and the peak-to-peak within 0.3 %; without the average
+//! they are 0.05 %, 0.6 % and 1.5 % off. Average acceleration at two sub-steps, the previous
+//! default at twice the cost, was within 0.01 %, 0.03 % and 0.5 %, with its bearing modes
+//! 3.3 % slow. Halving the step on the rectangular mesh (not averaged) changes the DTE RMS by
+//! 0.02 % (the criterion is 0.5 %; tests/integration/dynamics.rs).
 
 mod excitation;
 mod model;
@@ -84,7 +107,9 @@ pub use excitation::{
     RectangularMesh,
 };
 pub use model::{DOF, SpurPairModel, SpurPairParams, natural_frequencies_hz};
-pub use simulator::{Drive, DriveState, Sample, Simulator, SimulatorConfig};
+pub use simulator::{
+    Drive, DriveState, FOX_GOODWIN_BETA, Sample, Simulator, SimulatorConfig, newmark_period_error,
+};
 pub use stats::{DteAccumulator, DteStatistics};
 pub use te::{GeometricErrors, WithGeometricErrors};
 

@@ -1,4 +1,4 @@
-//! The streaming time integrator: Newmark average acceleration with sub-steps.
+//! The streaming time integrator: Newmark (gamma 1/2, beta 1/12 by default) with sub-steps.
 
 use super::DynamicsError;
 use super::excitation::{MeshExcitation, MeshState};
@@ -41,9 +41,14 @@ impl<T: Drive + ?Sized> Drive for &T {
 pub struct SimulatorConfig {
     /// Output sample rate f_s (Hz).
     pub sample_rate_hz: f64,
+    /// Newmark beta, with gamma 1/2 (dimensionless, in (0, 1/2]). 1/12 (Fox-Goodwin, the
+    /// default) is fourth-order accurate in the period of an undamped mode and stable for
+    /// `omega h < sqrt(6)`; 1/4 (average acceleration) is unconditionally stable and its period
+    /// error is second order. The cost of a step does not depend on beta.
+    pub newmark_beta: f64,
     /// Largest relative period error of the Newmark scheme on the highest natural frequency
-    /// (dimensionless). The trapezoidal rule lengthens a period by `(omega h)^2 / 12`, so the
-    /// step obeys `omega_max h <= sqrt(12 max_period_error)`.
+    /// (dimensionless): the step is the largest output-period fraction for which
+    /// [`newmark_period_error`] is within it.
     pub max_period_error: f64,
     /// Fewest integration steps per mesh period at the top speed (the stiffness changes
     /// abruptly at the start and end of double contact, and a step samples it once).
@@ -56,26 +61,74 @@ pub struct SimulatorConfig {
     /// Forces the number of sub-steps per output sample instead of the rule above (for
     /// convergence studies).
     pub substeps_override: Option<u32>,
+    /// For a tabulated mesh ([`MeshExcitation::as_table`]): replace the stiffness, the static
+    /// TE and the friction sums by their centred moving average over the pinion angle one step
+    /// covers at the top speed, and interpolate the friction sums between rows (on by default;
+    /// off, the table is point-sampled as [`MeshTable::at`] gives it, friction from the nearer
+    /// row).
+    ///
+    /// Why: the integrator samples the mesh once per step, and the stiffness jumps at the
+    /// start and end of double contact and the friction reversal at the pitch point carry mesh
+    /// harmonics far above half the step rate, which fold onto frequencies that are not mesh
+    /// harmonics. The average over one step is a box filter with zeros at the multiples of the
+    /// step rate, where the folds that land near the mesh harmonics come from. Measured at one
+    /// step per sample (50 kHz) on healthy seed 000 logs (`gearcm features`, 1 s windows):
+    /// - at 1523 rpm, 437 N m the residual energy ratio was 0.12 point-sampled, 0.017 at two
+    ///   steps per sample, 0.018 averaged;
+    /// - at 1480 rpm, 450 N m (the demo's healthy log) the third-harmonic sideband ratio
+    ///   `ser_h3` was 0.020 with only the stiffness averaged, 0.0075 with the friction sums as
+    ///   well, 0.010 for average acceleration at two steps.
+    ///
+    /// It also converges faster: the DTE standard deviation at one step per sample is within
+    /// 0.2 % of its value at 16 sub-steps (0.6 % point-sampled). The average vanishes with the
+    /// step. A speed ramp is averaged over its top speed's step, a little wider than the step
+    /// at lower speeds.
+    pub average_table_over_step: bool,
 }
 
 impl SimulatorConfig {
-    /// Defaults at sample rate `sample_rate_hz`: period error 4 % on the highest mode, 50 steps
-    /// per mesh period, governor at 5 Hz with damping ratio 1.
+    /// Defaults at sample rate `sample_rate_hz`: Fox-Goodwin (beta 1/12), period error 1 % on
+    /// the highest mode, 50 steps per mesh period, governor at 5 Hz with damping ratio 1.
     ///
-    /// For the seed 000 pair at 50 kHz the 4 % rule gives 2 sub-steps: the highest modes (the
-    /// pinion bearing modes, 9 to 10 kHz) run 3.3 % long, the mesh mode (4.3 kHz) 0.6 %, and
-    /// the DTE standard deviation is within 0.1 % of its converged value (4, 8 and 16 sub-steps
-    /// agree to 2e-5). 1 % costs 4 sub-steps and twice the time.
+    /// For the seed 000 pair at 50 kHz this gives one step per sample: the highest modes (the
+    /// pinion bearing modes, 9 to 10 kHz, `omega h` up to 1.26) run 0.6 % short and the mesh
+    /// mode (4.3 kHz) 0.02 %. Average acceleration (beta 1/4) needs four steps per sample for
+    /// the same 1 %.
     pub fn new(sample_rate_hz: f64) -> Self {
         Self {
             sample_rate_hz,
-            max_period_error: 0.04,
+            newmark_beta: FOX_GOODWIN_BETA,
+            max_period_error: 0.01,
             min_steps_per_mesh_period: 50.0,
             governor_bandwidth_hz: 5.0,
             governor_damping_ratio: 1.0,
             substeps_override: None,
+            average_table_over_step: true,
         }
     }
+}
+
+/// Newmark beta of the Fox-Goodwin scheme, the default of [`SimulatorConfig`].
+pub const FOX_GOODWIN_BETA: f64 = 1.0 / 12.0;
+
+/// Largest `omega h` the step rule accepts for a conditionally stable beta (< 1/4), as a
+/// fraction of the stability limit `1 / sqrt(1/4 - beta)`: room for the parametric excitation
+/// of the time-varying stiffness.
+const STABILITY_MARGIN: f64 = 0.8;
+
+/// Relative period error of Newmark (gamma 1/2, `beta`) on an undamped mode with `omega_h` =
+/// omega h: `omega / Omega - 1` with the numerical frequency Omega from
+/// `cos(Omega h) = 1 - (omega h)^2 / (2 (1 + beta (omega h)^2))` (the eigenvalues of the
+/// scheme's amplification matrix; Hughes, *The Finite Element Method*, 2000, sec. 9.3).
+/// Positive when the period is lengthened (beta 1/4: about `(omega h)^2 / 12`), negative when
+/// shortened (beta 1/12: about `-(omega h)^4 / 480`); `None` beyond the stability limit.
+pub fn newmark_period_error(beta: f64, omega_h: f64) -> Option<f64> {
+    let x2 = omega_h * omega_h;
+    let cos = 1.0 - x2 / (2.0 * (1.0 + beta * x2));
+    if !(-1.0..=1.0).contains(&cos) || omega_h <= 0.0 {
+        return (omega_h == 0.0).then_some(0.0);
+    }
+    Some(omega_h / cos.acos() - 1.0)
 }
 
 /// One output sample of the simulation.
@@ -181,6 +234,10 @@ struct TableEntry {
 /// dependencies that carries the state from step to step, plus `phi_p` times the rows per
 /// radian. (`MeshTable::at` divides the reduced sum by the row step instead.) The rows are the
 /// table's with the first repeated at the end, so the next row never wraps.
+///
+/// With a positive averaging window (see [`SimulatorConfig::average_table_over_step`]) the
+/// rows hold the moving averages of [`box_average`] instead, and the friction sums are
+/// interpolated between rows.
 #[derive(Debug, Clone)]
 struct TabulatedMesh {
     entries: Vec<TableEntry>,
@@ -190,13 +247,22 @@ struct TabulatedMesh {
     reduction: PeriodReduction,
     /// Pinion angle deviation at the last relocation, `phi_0` of [`TabulatedMesh::locate`] (rad).
     phi_offset_rad: f64,
+    /// Whether the friction terms are interpolated between rows (averaged table) or taken from
+    /// the nearer row (point samples, as `MeshTable::at`).
+    interpolate_friction: bool,
 }
 
 impl TabulatedMesh {
     /// The copy of `table` with the friction terms of a mesh with pitch point
-    /// `pitch_point_roll_m` and line of action `line_length_m`; `None` for an empty table or one
-    /// without a positive, finite period.
-    fn new(table: &MeshTable, pitch_point_roll_m: f64, line_length_m: f64) -> Option<Self> {
+    /// `pitch_point_roll_m` and line of action `line_length_m`, averaged over `window_rows`
+    /// rows (none below 1e-6); `None` for an empty table or one without a positive, finite
+    /// period.
+    fn new(
+        table: &MeshTable,
+        pitch_point_roll_m: f64,
+        line_length_m: f64,
+        window_rows: f64,
+    ) -> Option<Self> {
         let rows = table.rows();
         let reduction = PeriodReduction::new(table.period_rad())?;
         if rows.is_empty() || !(table.step_rad() > 0.0) {
@@ -210,16 +276,42 @@ impl TabulatedMesh {
                 line_length_m,
             )
         };
-        let mut entries: Vec<TableEntry> = rows
-            .iter()
-            .zip(rows.iter().cycle().skip(1))
-            .map(|(a, b)| TableEntry {
-                stiffness: a.stiffness_n_per_m,
-                stiffness_step: b.stiffness_n_per_m - a.stiffness_n_per_m,
-                te: a.static_te_m,
-                te_step: b.static_te_m - a.static_te_m,
-                te_slope: (b.static_te_m - a.static_te_m) / table.step_rad(),
-                friction: friction(a),
+        let stiffness = box_average(
+            &rows.iter().map(|r| r.stiffness_n_per_m).collect::<Vec<_>>(),
+            window_rows,
+        );
+        let te = box_average(
+            &rows.iter().map(|r| r.static_te_m).collect::<Vec<_>>(),
+            window_rows,
+        );
+        let n = rows.len();
+        let point_friction: Vec<Friction> = rows.iter().map(friction).collect();
+        let part = |pick: fn(&Friction) -> f64| {
+            box_average(
+                &point_friction.iter().map(pick).collect::<Vec<_>>(),
+                window_rows,
+            )
+        };
+        let (sign, pinion_arm, gear_arm) = (
+            part(|f| f.sign),
+            part(|f| f.pinion_arm_m),
+            part(|f| f.gear_arm_m),
+        );
+        let mut entries: Vec<TableEntry> = (0..n)
+            .map(|i| {
+                let j = (i + 1) % n;
+                TableEntry {
+                    stiffness: stiffness[i],
+                    stiffness_step: stiffness[j] - stiffness[i],
+                    te: te[i],
+                    te_step: te[j] - te[i],
+                    te_slope: (te[j] - te[i]) / table.step_rad(),
+                    friction: Friction {
+                        sign: sign[i],
+                        pinion_arm_m: pinion_arm[i],
+                        gear_arm_m: gear_arm[i],
+                    },
+                }
             })
             .collect();
         entries.push(entries[0]);
@@ -230,6 +322,7 @@ impl TabulatedMesh {
             last_row: rows.len() - 1,
             reduction,
             phi_offset_rad: 0.0,
+            interpolate_friction: window_rows > 1e-6,
         })
     }
 
@@ -304,14 +397,55 @@ impl TabulatedMesh {
             stiffness: a.stiffness + fraction * a.stiffness_step,
             te: a.te + fraction * a.te_step,
             te_slope: a.te_slope,
-            // Contacts from the nearer row, as `MeshTable::at`.
-            friction: if fraction < 0.5 {
+            // Contacts from the nearer row, as `MeshTable::at`; interpolated on an averaged
+            // table.
+            friction: if self.interpolate_friction {
+                Friction {
+                    sign: a.friction.sign + fraction * (b.friction.sign - a.friction.sign),
+                    pinion_arm_m: a.friction.pinion_arm_m
+                        + fraction * (b.friction.pinion_arm_m - a.friction.pinion_arm_m),
+                    gear_arm_m: a.friction.gear_arm_m
+                        + fraction * (b.friction.gear_arm_m - a.friction.gear_arm_m),
+                }
+            } else if fraction < 0.5 {
                 a.friction
             } else {
                 b.friction
             },
         }
     }
+}
+
+/// Centred moving average of width `width_rows` rows of the periodic piecewise-linear function
+/// through `values` (one per row), at each row: `(S(i + w/2) - S(i - w/2)) / w` with S its
+/// integral. The values unchanged for a width below 1e-6 rows.
+fn box_average(values: &[f64], width_rows: f64) -> Vec<f64> {
+    let n = values.len();
+    if !(width_rows > 1e-6) || n == 0 {
+        return values.to_vec();
+    }
+    let mut prefix = Vec::with_capacity(n + 1);
+    prefix.push(0.0);
+    for i in 0..n {
+        let next = values[(i + 1) % n];
+        prefix.push(prefix[i] + 0.5 * (values[i] + next));
+    }
+    let total = prefix[n];
+    let len = n as f64;
+    let integral = |u: f64| {
+        let periods = (u / len).floor();
+        let r = u - periods * len;
+        let i = (r as usize).min(n - 1);
+        let f = r - i as f64;
+        let (a, b) = (values[i], values[(i + 1) % n]);
+        periods * total + prefix[i] + a * f + 0.5 * (b - a) * f * f
+    };
+    (0..n)
+        .map(|i| {
+            let x = i as f64;
+            (integral(x + 0.5 * width_rows) - integral(x - 0.5 * width_rows)) / width_rows
+        })
+        .collect()
 }
 
 /// Mesh quantities evaluated at one instant.
@@ -426,6 +560,8 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     drive: D,
     substeps: u32,
     step_s: f64,
+    /// Newmark beta times h^2 (s^2).
+    beta_h2: f64,
     sample_period_s: f64,
     /// Rigid-body inertia referred to the pinion, J = I_p + I_g (r_bp/r_bg)^2 (kg m^2).
     j_eff: f64,
@@ -522,6 +658,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
                 value: fs,
             });
         }
+        let beta = config.newmark_beta;
+        if !(beta > 0.0 && beta <= 0.5) {
+            return Err(DynamicsError::OutOfRange {
+                name: "Newmark beta",
+                value: beta,
+                expected: "in (0, 1/2]",
+            });
+        }
         if !(config.max_period_error.is_finite() && config.max_period_error > 0.0) {
             return Err(DynamicsError::NonPositive {
                 name: "largest period error",
@@ -592,10 +736,40 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
                 });
             }
             None => {
-                let by_frequency =
-                    (omega_max / fs / (12.0 * config.max_period_error).sqrt()).ceil();
                 let by_mesh = (config.min_steps_per_mesh_period * mesh_hz_max / fs).ceil();
-                by_frequency.max(by_mesh).max(1.0) as u32
+                let stability_limit = if beta < 0.25 {
+                    STABILITY_MARGIN / (0.25 - beta).sqrt()
+                } else {
+                    f64::INFINITY
+                };
+                // The period error grows with omega h, so the counts that meet both bounds are
+                // all those from the smallest up: double to one that does, then bisect.
+                let meets = |n: f64| {
+                    let omega_h = omega_max / (fs * n);
+                    omega_h <= stability_limit
+                        && newmark_period_error(beta, omega_h)
+                            .is_some_and(|e| e.abs() <= config.max_period_error)
+                };
+                let (mut lo, mut hi) = (0.0, 1.0);
+                while !meets(hi) {
+                    (lo, hi) = (hi, 2.0 * hi);
+                    if hi > f64::from(u32::MAX) {
+                        return Err(DynamicsError::OutOfRange {
+                            name: "sub-steps per sample for the largest period error",
+                            value: hi,
+                            expected: "below 2^32",
+                        });
+                    }
+                }
+                while hi - lo > 1.0 {
+                    let mid = (0.5 * (lo + hi)).floor();
+                    if meets(mid) {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                hi.max(by_mesh) as u32
             }
         };
         let step_s = 1.0 / (fs * f64::from(substeps));
@@ -609,7 +783,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         for i in 0..DOF {
             c0[i] = cb[i] + extra_c[i];
             k0[i] = kb[i] + extra_k[i];
-            inv_dynamic[i] = 1.0 / (m[i] + 0.5 * step_s * c0[i] + 0.25 * step_s * step_s * k0[i]);
+            inv_dynamic[i] = 1.0 / (m[i] + 0.5 * step_s * c0[i] + beta * step_s * step_s * k0[i]);
         }
         let g = model.mesh_projection();
         let mu = p.friction_coeff;
@@ -627,7 +801,17 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let g_inv_step = weights(&|i| step_s * c0[i] + step_s * step_s * k0[i]);
         let period = excitation.exact_period_rad().and_then(PeriodReduction::new);
         let table = excitation.as_table().and_then(|t| {
-            TabulatedMesh::new(t, p.pitch_point_roll_m, model.line_of_action_length_m())
+            let window_rows = if config.average_table_over_step {
+                max_speed * step_s / t.step_rad()
+            } else {
+                0.0
+            };
+            TabulatedMesh::new(
+                t,
+                p.pitch_point_roll_m,
+                model.line_of_action_length_m(),
+                window_rows,
+            )
         });
 
         let mut sim = Self {
@@ -636,6 +820,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             drive,
             substeps,
             step_s,
+            beta_h2: beta * step_s * step_s,
             sample_period_s: 1.0 / fs,
             j_eff,
             sample_index: 0,
@@ -706,16 +891,14 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let force = if self.in_contact { trial } else { 0.0 };
         let rhs = self.rhs(&drive, &q, &v);
         let m = self.model.mass_diagonal();
-        let (h, hh4, h2) = (
-            self.step_s,
-            0.25 * self.step_s * self.step_s,
-            0.5 * self.step_s,
-        );
+        let (h, h2) = (self.step_s, 0.5 * self.step_s);
+        // (1/2 - beta) h^2.
+        let first_h2 = 0.5 * h * h - self.beta_h2;
         let mut q_pred = [0.0; DOF];
         let mut v_pred = [0.0; DOF];
         for i in 0..DOF {
             let a = (rhs[i] - mesh.w[i] * force) / m[i];
-            q_pred[i] = q[i] + h * v[i] + hh4 * a;
+            q_pred[i] = q[i] + h * v[i] + first_h2 * a;
             v_pred[i] = v[i] + h2 * a;
         }
         self.next.q_base = q_pred;
@@ -907,17 +1090,18 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         next.restoring_z = weighted4(&self.g_inv_step, &next.z);
     }
 
-    /// One Newmark step (beta 1/4, gamma 1/2) from `t` to `t + h` ending at `t_next`; with
-    /// `keep_state` it also sets the state `q`, `v` at `t_next`.
+    /// One Newmark step (gamma 1/2, beta of the configuration) from `t` to `t + h` ending at
+    /// `t_next`; with `keep_state` it also sets the state `q`, `v` at `t_next`.
     ///
-    /// With the predictors `q~ = q + h v + h^2/4 a`, `v~ = v + h/2 a` the new acceleration
-    /// solves `D a + w F = r`, `D = M + h/2 C0 + h^2/4 K0` (diagonal), `r` the external forces
-    /// minus `C0 v~ + K0 q~`, with the mesh force `F = H (F~ + kappa g.a)`,
-    /// `kappa = k h^2/4 + c_m h/2`, `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in contact
-    /// and 0 apart. In contact, `a = D^-1 (r - w F)` put into `F = F~ + kappa g.a` gives the
-    /// force directly, `F = (F~ + kappa g.a_free) / (1 + kappa g.z)` with `a_free = D^-1 r` and
-    /// `z = D^-1 w` (Sherman-Morrison on the rank-one mesh term); then `a = a_free - z F`, and
-    /// the next predictors are `q~ + h v~ + h^2 a`, `v~ + h a`.
+    /// With the predictors `q~ = q + h v + (1/2 - beta) h^2 a`, `v~ = v + h/2 a` the new
+    /// acceleration solves `D a + w F = r`, `D = M + h/2 C0 + beta h^2 K0` (diagonal), `r` the
+    /// external forces minus `C0 v~ + K0 q~`, with the mesh force `F = H (F~ + kappa g.a)`,
+    /// `kappa = beta h^2 k + c_m h/2`, `F~ = k (g.q~ - e) + c_m (g.v~ - e_dot)`, H = 1 in
+    /// contact and 0 apart. In contact, `a = D^-1 (r - w F)` put into `F = F~ + kappa g.a`
+    /// gives the force directly, `F = (F~ + kappa g.a_free) / (1 + kappa g.z)` with
+    /// `a_free = D^-1 r` and `z = D^-1 w` (Sherman-Morrison on the rank-one mesh term); then
+    /// `a = a_free - z F`, `q = q~ + beta h^2 a`, `v = v~ + h/2 a`, and the next predictors are
+    /// `q~ + h v~ + h^2 a`, `v~ + h a` whatever beta is.
     ///
     /// The predictors come as [`Predictors`] (affine in the previous force), and `g.q~`,
     /// `g.v~`, `g.a_free` and the pinion angle are formed from their parts, so the previous
@@ -926,7 +1110,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
     #[inline(always)]
     fn newmark_step(&mut self, t_next: f64, keep_state: bool) -> (DriveState, MeshEval, f64) {
         let h = self.step_s;
-        let hh4 = 0.25 * h * h;
+        let bh2 = self.beta_h2;
         let h2 = 0.5 * h;
         let hh = h * h;
         let drive = self.drive.at(t_next);
@@ -945,7 +1129,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let d_pred = (pre.g_q_base - mesh.te) - (hh * pre.gz) * f_prev;
         let rate_pred = (pre.g_v_base - mesh.te_rate) - (h * pre.gz) * f_prev;
         let force_pred = k * d_pred + c * rate_pred;
-        let kappa = hh4 * k + h2 * c;
+        let kappa = bh2 * k + h2 * c;
         let external = self.external_force(&drive);
         // g . D^-1 r, from the parts of the predictors.
         let ga_free = ((self.g[0] * self.inv_dynamic[0] * external[0]
@@ -959,13 +1143,13 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             + self.gz_gear * mesh.friction.gear_arm_m;
         // In contact. `1 + kappa g.z` depends only on the mesh state, so its reciprocal is
         // formed beside the force rather than after it.
-        let inv_den = 1.0 / ((1.0 + h2 * c * gz) + (hh4 * gz) * k);
+        let inv_den = 1.0 / ((1.0 + h2 * c * gz) + (bh2 * gz) * k);
         let force_contact = (force_pred + kappa * ga_free) * inv_den;
-        let d_contact = d_pred + hh4 * (ga_free - gz * force_contact);
+        let d_contact = d_pred + bh2 * (ga_free - gz * force_contact);
         let contact = if self.in_contact {
             force_contact > 0.0 && d_contact > 0.0
         } else {
-            let d_free = d_pred + hh4 * ga_free;
+            let d_free = d_pred + bh2 * ga_free;
             let rate_free = rate_pred + h2 * ga_free;
             d_free > 0.0 && k * d_free + c * rate_free > 0.0 && force_contact > 0.0
         };
@@ -985,7 +1169,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             let z = inv * mesh.w[i];
             if keep_state {
                 let a = a_free - z * force;
-                self.q[i] = qp + hh4 * a;
+                self.q[i] = qp + bh2 * a;
                 self.v[i] = vp + h2 * a;
             }
             next.q_base[i] = (qp + h * vp) + hh * a_free;
@@ -1015,7 +1199,47 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
 
 #[cfg(test)]
 mod tests {
-    use super::PeriodReduction;
+    use super::{PeriodReduction, box_average};
+
+    /// The periodic piecewise-linear function through `values` at row coordinate `u`.
+    fn linear(values: &[f64], u: f64) -> f64 {
+        let n = values.len();
+        let r = u.rem_euclid(n as f64);
+        let i = r.floor() as usize % n;
+        let f = r - r.floor();
+        values[i] + f * (values[(i + 1) % n] - values[i])
+    }
+
+    #[test]
+    fn box_average_is_the_mean_over_the_window() {
+        // Against a midpoint sum with 200,000 points across the window (error below 1e-9 of
+        // the range for a piecewise-linear function: the kinks cost h^2 each), for windows
+        // narrower than a row, across rows, across the wrap and wider than the period.
+        let values = [3.0, 3.0, 1.0, -2.0, 5.0, 5.5, 0.0];
+        for width in [0.3, 1.0, 2.2, 6.9, 9.5] {
+            let got = box_average(&values, width);
+            for (i, g) in got.iter().enumerate() {
+                let m = 200_000;
+                let h = width / m as f64;
+                let start = i as f64 - 0.5 * width;
+                let mean = (0..m)
+                    .map(|k| linear(&values, start + (k as f64 + 0.5) * h))
+                    .sum::<f64>()
+                    / m as f64;
+                assert!(
+                    (g - mean).abs() < 1e-9 * 7.5,
+                    "width {width} row {i}: {g} vs {mean}"
+                );
+            }
+        }
+        // A constant stays, and a width below 1e-6 rows changes nothing.
+        assert!(
+            box_average(&[2.5; 5], 1.7)
+                .iter()
+                .all(|v| (v - 2.5).abs() < 1e-15)
+        );
+        assert_eq!(box_average(&values, 1e-7), values.to_vec());
+    }
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -4,8 +4,8 @@ use std::f64::consts::TAU;
 
 use gearcm::dynamics::{
     ClosureMesh, ConstantMesh, ContactPoint, DOF, DteAccumulator, DteStatistics, DynamicsError,
-    MeshExcitation, MeshState, RectangularMesh, Simulator, SimulatorConfig, SpurPairModel,
-    SpurPairParams, natural_frequencies_hz,
+    FOX_GOODWIN_BETA, MeshExcitation, MeshState, RectangularMesh, Simulator, SimulatorConfig,
+    SpurPairModel, SpurPairParams, natural_frequencies_hz,
 };
 use gearcm::signal::{OperatingProfile, SpeedProfile, TorqueProfile};
 use realfft::RealFftPlanner;
@@ -205,8 +205,29 @@ fn largest_peaks(mag: &[f64], bin_hz: f64, count: usize) -> Vec<(f64, f64)> {
     peaks
 }
 
+/// Frequency (Hz) at which Newmark (gamma 1/2, `beta`) with step `h` carries an undamped mode
+/// of frequency `f`: the closed form of its amplification matrix's eigenvalues,
+/// `cos(Omega h) = 1 - (w h)^2 / (2 (1 + beta (w h)^2))` (Hughes, The Finite Element Method,
+/// 2000, sec. 9.3). For beta 1/4 it is `(2/h) atan(w h / 2)`.
+fn newmark_frequency_hz(f: f64, beta: f64, h: f64) -> f64 {
+    let x = TAU * f * h;
+    (1.0 - x * x / (2.0 * (1.0 + beta * x * x))).acos() / h / TAU
+}
+
 #[test]
-fn free_response_peaks_match_linearised_natural_frequencies() {
+fn newmark_frequency_of_average_acceleration_is_the_trapezoidal_map() {
+    // The closed form above against the trapezoidal rule's own (tan of half the angle).
+    let h = 1.0 / FS;
+    for f in [100.0, 4300.0, 9965.0] {
+        let trapezoidal = (2.0 / h) * (TAU * f * h / 2.0).atan() / TAU;
+        assert!((newmark_frequency_hz(f, 0.25, h) - trapezoidal).abs() < 1e-9 * f);
+    }
+}
+
+/// Free response of the undamped, frictionless pair at constant stiffness with Newmark `beta`
+/// at the default step: each linearised mode must appear as a spectral peak at the frequency
+/// the scheme carries it at.
+fn check_free_response_peaks(beta: f64) {
     // Undamped, frictionless, constant stiffness, no governor, no rotation; preloaded by a
     // balanced torque so the teeth stay in contact; perturbed off equilibrium.
     let params = SpurPairParams::seed_000(0.0, 0.0, 0.0);
@@ -215,6 +236,7 @@ fn free_response_peaks_match_linearised_natural_frequencies() {
     let expected = natural_frequencies_hz(&model, k);
     let mut config = SimulatorConfig::new(FS);
     config.governor_bandwidth_hz = 0.0;
+    config.newmark_beta = beta;
     let mut sim = Simulator::new(
         model,
         ConstantMesh::new(k).unwrap(),
@@ -240,26 +262,29 @@ fn free_response_peaks_match_linearised_natural_frequencies() {
     }
     let bin_hz = FS / n as f64;
     let peaks = largest_peaks(&spectrum(&x), bin_hz, 5);
-    // The trapezoidal rule maps a mode of angular frequency w to (2/h) atan(w h / 2) exactly
-    // (its period elongation); the peak must sit there within 0.25 bin (Hann window, parabolic
-    // interpolation on well separated peaks).
+    // The scheme maps a mode to `newmark_frequency_hz` exactly (its period error); the peak
+    // must sit there within 0.25 bin (Hann window, parabolic interpolation on well separated
+    // peaks). The bin is 0.76 Hz; the two schemes put the 9.97 kHz mode 56 Hz apart.
     let h = sim.step_s();
     for f in &expected[1..] {
-        let w = TAU * f;
-        let numerical_hz = (2.0 / h) * (w * h / 2.0).atan() / TAU;
+        let numerical_hz = newmark_frequency_hz(*f, beta, h);
         assert!(
             peaks
                 .iter()
                 .any(|(p, _)| (p - numerical_hz).abs() < 0.25 * bin_hz),
-            "mode {f} Hz (numerically {numerical_hz} Hz) not among peaks {peaks:?}"
+            "beta {beta}: mode {f} Hz (numerically {numerical_hz} Hz) not among peaks {peaks:?}"
         );
     }
 }
 
-#[test]
-fn undamped_energy_is_conserved() {
-    // Linear undamped system: the trapezoidal rule conserves the quadratic energy
-    // E = 1/2 v^T M v + 1/2 dq^T K dq (dq from the static equilibrium) exactly up to rounding.
+/// Largest relative drift over 50,000 samples of the energy Newmark (gamma 1/2, `beta`)
+/// conserves on the linear undamped pair, `E + 1/2 (beta - 1/4) h^2 a^T M a`, with
+/// `E = 1/2 v^T M v + 1/2 dq^T K dq` (dq from the static equilibrium) and `a = -M^-1 K dq`
+/// (the scheme satisfies the equation of motion at every step). Hughes, The Finite Element
+/// Method, 2000, sec. 9.3: for gamma 1/2 the scheme is a symplectic map that conserves this
+/// modified energy; the extra term vanishes for average acceleration. With `plain`, the extra
+/// term is left out.
+fn energy_drift(beta: f64, plain: bool) -> f64 {
     let params = SpurPairParams::seed_000(0.0, 0.0, 0.0);
     let k = 1.5e9;
     let model = SpurPairModel::new(params).unwrap();
@@ -268,6 +293,7 @@ fn undamped_energy_is_conserved() {
     let kb = model.bearing_stiffness_diagonal();
     let mut config = SimulatorConfig::new(FS);
     config.governor_bandwidth_hz = 0.0;
+    config.newmark_beta = beta;
     let mut sim = Simulator::new(
         model,
         ConstantMesh::new(k).unwrap(),
@@ -275,18 +301,26 @@ fn undamped_energy_is_conserved() {
         config,
     )
     .unwrap();
+    let h = sim.step_s();
     let (q_eq, _) = sim.state();
     let mut q = q_eq;
     q[2] += 2e-7;
     q[5] += 1e-7;
     let v = [1e-4, -2e-5, 1e-3, 0.0, 0.0, 1e-3];
     sim.set_state(q, v);
+    let extra = if plain {
+        0.0
+    } else {
+        0.5 * (beta - 0.25) * h * h
+    };
     let energy = |q: &[f64; DOF], v: &[f64; DOF]| {
         let dq: Vec<f64> = q.iter().zip(&q_eq).map(|(a, b)| a - b).collect();
         let gd: f64 = g.iter().zip(&dq).map(|(a, b)| a * b).sum();
         let mut e = 0.5 * k * gd * gd;
         for i in 0..DOF {
-            e += 0.5 * m[i] * v[i] * v[i] + 0.5 * kb[i] * dq[i] * dq[i];
+            // (K dq)_i = k g_i (g . dq) + k_b,i dq_i.
+            let kdq = k * g[i] * gd + kb[i] * dq[i];
+            e += 0.5 * m[i] * v[i] * v[i] + 0.5 * kb[i] * dq[i] * dq[i] + extra * kdq * kdq / m[i];
         }
         e
     };
@@ -298,9 +332,28 @@ fn undamped_energy_is_conserved() {
         let (q, v) = sim.state();
         worst = worst.max(rel(energy(&q, &v), e0));
     }
-    // Rounding only: 2e5 steps with relative rounding 1e-16 on state and energy give well
-    // under 1e-9.
-    assert!(worst < 1e-9, "energy drift {worst}");
+    worst
+}
+
+#[test]
+fn undamped_energy_is_conserved() {
+    // Rounding only: 5e4 samples (one or two steps each) with relative rounding 1e-16 on state
+    // and energy give well under 1e-9.
+    for beta in [FOX_GOODWIN_BETA, 0.25] {
+        let drift = energy_drift(beta, false);
+        assert!(drift < 1e-9, "beta {beta}: energy drift {drift}");
+    }
+    // The control: Fox-Goodwin does not conserve the plain energy, it oscillates by about
+    // (1/4 - beta) (omega h)^2, a few per cent for the pinion bearing modes (omega h about 1.2),
+    // so leaving the extra term out must show.
+    let plain = energy_drift(FOX_GOODWIN_BETA, true);
+    assert!(plain > 1e-3, "plain energy drift {plain}");
+}
+
+#[test]
+fn free_response_peaks_match_linearised_natural_frequencies() {
+    check_free_response_peaks(FOX_GOODWIN_BETA);
+    check_free_response_peaks(0.25);
 }
 
 #[test]
@@ -356,51 +409,55 @@ fn dte_statistics_match_scipy_solve_ivp() {
             sc["speed_rpm"].as_f64().unwrap(),
             sc["load_nm"].as_f64().unwrap(),
         );
-        // The cross-check is of the equations: it runs at 1 % period error on the highest mode
-        // (4 sub-steps), the setting the tolerances below were derived for. The default 4 %
-        // step is covered by the halving test.
-        let mut config = SimulatorConfig::new(FS);
-        config.max_period_error = 0.01;
-        let (got, lost, _) = if sc["mesh"] == "sin" {
-            let mesh = sinusoidal_mesh(
-                sc["k_mean"].as_f64().unwrap(),
-                sc["k_ripple"].as_f64().unwrap(),
-                sc["te_amp"].as_f64().unwrap(),
-                params.pitch_point_roll_m,
-            );
-            dte_stats(params, mesh, drive, config, 0.3, 0.1)
-        } else {
-            dte_stats(params, rectangular_mesh(&params), drive, config, 0.3, 0.1)
-        };
-        // Tolerances: smooth forcing, Newmark error (period error <= 1 % on the highest mode,
-        // 0.2 % on the mesh mode, whose response dominates the DTE) -> 0.5 % on the fluctuation; the rectangular wave switches
-        // within one step (h / T_mesh = 0.3 %) -> 1 %; contact loss adds impacts whose timing
-        // is resolved to one step -> 3 %. The mean is the static deflection in all cases.
-        let (tol_mean, tol_fluct) = match name {
-            "smooth" => (1e-3, 5e-3),
-            "rectangular_friction" => (1e-3, 1e-2),
-            _ => (3e-2, 3e-2),
-        };
-        let check = |key: &str, value: f64, tol: f64| {
-            let expected = want[key].as_f64().unwrap();
-            eprintln!(
-                "{name} {key}: {value} vs scipy {expected} ({:.2e})",
-                rel(value, expected)
-            );
+        // The cross-check is of the equations: it runs at 4 sub-steps (h = 5 us), the setting
+        // the tolerances below were derived for (average acceleration at 1 % period error on
+        // the highest mode), with both Newmark betas. The default step (one per sample) is
+        // covered by the halving test.
+        for beta in [0.25, FOX_GOODWIN_BETA] {
+            let mut config = SimulatorConfig::new(FS);
+            config.newmark_beta = beta;
+            config.substeps_override = Some(4);
+            let (got, lost, _) = if sc["mesh"] == "sin" {
+                let mesh = sinusoidal_mesh(
+                    sc["k_mean"].as_f64().unwrap(),
+                    sc["k_ripple"].as_f64().unwrap(),
+                    sc["te_amp"].as_f64().unwrap(),
+                    params.pitch_point_roll_m,
+                );
+                dte_stats(params, mesh, drive, config, 0.3, 0.1)
+            } else {
+                dte_stats(params, rectangular_mesh(&params), drive, config, 0.3, 0.1)
+            };
+            // Tolerances: smooth forcing, Newmark error (period error <= 1 % on the highest mode,
+            // 0.2 % on the mesh mode, whose response dominates the DTE) -> 0.5 % on the fluctuation; the rectangular wave switches
+            // within one step (h / T_mesh = 0.3 %) -> 1 %; contact loss adds impacts whose timing
+            // is resolved to one step -> 3 %. The mean is the static deflection in all cases.
+            let (tol_mean, tol_fluct) = match name {
+                "smooth" => (1e-3, 5e-3),
+                "rectangular_friction" => (1e-3, 1e-2),
+                _ => (3e-2, 3e-2),
+            };
+            let check = |key: &str, value: f64, tol: f64| {
+                let expected = want[key].as_f64().unwrap();
+                eprintln!(
+                    "beta {beta:.4} {name} {key}: {value} vs scipy {expected} ({:.2e})",
+                    rel(value, expected)
+                );
+                assert!(
+                    rel(value, expected) < tol,
+                    "beta {beta} {name} {key}: {value} vs scipy {expected}"
+                );
+            };
+            check("dte_mean_m", got.dte_mean_m, tol_mean);
+            check("dte_rms_m", got.dte_rms_m, tol_mean.max(tol_fluct / 2.0));
+            check("dte_std_m", got.dte_std_m, tol_fluct);
+            check("dte_ppv_m", got.dte_ppv_m, tol_fluct);
+            let want_lost = want["contact_lost_fraction"].as_f64().unwrap();
             assert!(
-                rel(value, expected) < tol,
-                "{name} {key}: {value} vs scipy {expected}"
+                (lost - want_lost).abs() < 0.02,
+                "{name} lost {lost} vs {want_lost}"
             );
-        };
-        check("dte_mean_m", got.dte_mean_m, tol_mean);
-        check("dte_rms_m", got.dte_rms_m, tol_mean.max(tol_fluct / 2.0));
-        check("dte_std_m", got.dte_std_m, tol_fluct);
-        check("dte_ppv_m", got.dte_ppv_m, tol_fluct);
-        let want_lost = want["contact_lost_fraction"].as_f64().unwrap();
-        assert!(
-            (lost - want_lost).abs() < 0.02,
-            "{name} lost {lost} vs {want_lost}"
-        );
+        }
     }
 }
 

@@ -165,8 +165,13 @@ fn housing_spectrum_has_mesh_lines_and_a_pinion_crack_adds_shaft_sidebands() {
     // A healthy mesh repeats every mesh period: its discrete lines are mesh harmonics h x 550 Hz
     // (bins 440 h). A crack on one pinion tooth repeats once per pinion revolution: it adds
     // lines at 550 h +- k 25 Hz (bins 440 h +- 20 k), the sidebands of the cracked gear's
-    // shaft frequency. Tolerance: the healthy sidebands are numerical leakage, far below the
-    // cracked ones (factor 10 asked; observed much larger).
+    // shaft frequency. Only the odd k = 1, 3 (25 and 75 Hz) are counted: the housing signal is
+    // sampled from the simulation without an anti-alias filter, and mesh harmonics fold about
+    // 20 kHz onto multiples of 40 bins (440 h mod 16,000 is one, as 40 divides 440 and 16,000;
+    // harmonics 108 and 110 at 59.4 and 60.5 kHz land on 440 -+ 40), so the even sidebands of
+    // a healthy pair carry aliases whose size depends on how the step resolves 60 kHz. No mesh
+    // harmonic can land on an odd k. Tolerance: the healthy odd sidebands are leakage, 1e-7 to
+    // 2e-5 of their mesh line, the cracked ones 1e-2 to 4e-2 (factor 10 asked).
     let healthy = amplitudes(&housing_signal(seed_000_pair()));
     let mut cracked_spec = seed_000_pair();
     cracked_spec.faults.push(gearcm::geometry::Fault {
@@ -184,7 +189,8 @@ fn housing_spectrum_has_mesh_lines_and_a_pinion_crack_adds_shaft_sidebands() {
         .unwrap();
     assert_eq!(top % 440, 0, "largest line at bin {top}");
     let sidebands = |a: &[f64], h: usize| -> f64 {
-        (1..=3)
+        [1, 3]
+            .iter()
             .map(|k| a[440 * h - 20 * k] + a[440 * h + 20 * k])
             .sum()
     };
@@ -193,6 +199,7 @@ fn housing_spectrum_has_mesh_lines_and_a_pinion_crack_adds_shaft_sidebands() {
             sidebands(&healthy, h) / healthy[440 * h],
             sidebands(&cracked, h) / cracked[440 * h],
         );
+        eprintln!("harmonic {h}: sideband ratio healthy {s_h:.2e}, cracked {s_c:.2e}");
         assert!(
             s_c > 10.0 * s_h,
             "harmonic {h}: sideband ratio healthy {s_h:.2e}, cracked {s_c:.2e}"
@@ -227,7 +234,10 @@ fn cracked_run(mu: f64, through_closure: bool) -> Vec<(f64, f64)> {
     )
     .unwrap();
     let model = SpurPairModel::new(params).unwrap();
-    let config = SimulatorConfig::new(20_000.0);
+    // Point samples of the table, as `MeshTable::at` gives them (the default averages the table
+    // over a step, which a closure cannot see).
+    let mut config = SimulatorConfig::new(20_000.0);
+    config.average_table_over_step = false;
     let samples = 4000;
     let collect = |step: &mut dyn FnMut() -> gearcm::dynamics::Sample| {
         (0..samples)
@@ -289,4 +299,79 @@ fn the_simulators_copy_of_a_mesh_table_gives_what_the_table_gives() {
             "{name}: friction gap {friction_gap:e}"
         );
     }
+}
+
+/// DTE statistics of `datasets/scenarios/seed000-healthy.toml` at 50 kHz over 0.1..1 s with
+/// `config` (as `gearcm simulate` builds the run).
+fn seed_healthy_dte(config: SimulatorConfig) -> gearcm::dynamics::DteStatistics {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/datasets/scenarios/seed000-healthy.toml"
+    );
+    let scenario = gearcm::io::scenario::load_scenario(std::path::Path::new(path)).unwrap();
+    let f = &scenario.file;
+    let (pair, _) = PairGeometry::new(scenario.gear.spec.clone()).unwrap();
+    let ratio = pair.gear.base_radius_m / pair.pinion.base_radius_m;
+    let params = SpurPairParams::from_pair(
+        &pair,
+        f.dynamics.bearing_stiffness_n_per_m,
+        f.dynamics.bearing_damping_n_s_per_m,
+        f.dynamics.damping_ratio,
+        f.dynamics.friction_coeff,
+    );
+    let drive = OperatingProfile::new(
+        SpeedProfile::Constant {
+            speed_rpm: f.operating.speed_rpm,
+        },
+        TorqueProfile::Constant {
+            torque_nm: f.operating.torque_nm * ratio,
+        },
+    )
+    .unwrap();
+    let mesh = MeshModel::new(pair, Quadrature::default());
+    let load_n = mesh.load_from_torque(f.operating.torque_nm);
+    let table = MeshTable::new(&mesh, 200, load_n).unwrap();
+    let mut sim =
+        Simulator::new(SpurPairModel::new(params).unwrap(), table, drive, config).unwrap();
+    let mut acc = DteAccumulator::new();
+    for i in 0..50_000 {
+        let s = sim.step();
+        if i >= 5_000 {
+            acc.push(s.dte_m);
+        }
+    }
+    acc.statistics().unwrap()
+}
+
+#[test]
+fn one_step_per_sample_on_the_averaged_table_is_within_half_a_percent_of_sixteen() {
+    // The default at 50 kHz: one Fox-Goodwin step per sample on the table averaged over the
+    // step. Reference: 16 sub-steps (the statistics of 16 and 32 agree to 2e-4 in
+    // `gearcm simulate --substeps`). Measured: standard deviation -0.2 %, peak-to-peak
+    // +0.2 %, RMS -0.02 %; the bound is the 0.5 % convergence criterion. The control:
+    // the same step on the point-sampled table puts the standard deviation 0.6 % and the
+    // peak-to-peak 1.5 % off, beyond it.
+    let default = SimulatorConfig::new(50_000.0);
+    assert_eq!(default.substeps_override, None);
+    let coarse = seed_healthy_dte(default);
+    let mut fine_config = default;
+    fine_config.substeps_override = Some(16);
+    let fine = seed_healthy_dte(fine_config);
+    let mut point = default;
+    point.average_table_over_step = false;
+    let point = seed_healthy_dte(point);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    for (name, c, f, p) in [
+        ("rms", coarse.dte_rms_m, fine.dte_rms_m, point.dte_rms_m),
+        ("std", coarse.dte_std_m, fine.dte_std_m, point.dte_std_m),
+        ("ppv", coarse.dte_ppv_m, fine.dte_ppv_m, point.dte_ppv_m),
+    ] {
+        eprintln!(
+            "{name}: averaged {:.2e}, point-sampled {:.2e} from 16 sub-steps",
+            rel(c, f),
+            rel(p, f)
+        );
+        assert!(rel(c, f) < 5e-3, "{name}: {c} vs {f} at 16 sub-steps");
+    }
+    assert!(rel(point.dte_ppv_m, fine.dte_ppv_m) > 5e-3);
 }
