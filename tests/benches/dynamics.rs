@@ -5,12 +5,13 @@
 //! `python tests/python/dynamics_reference.py bench --duration-s 10`.
 //!
 //! Two groups:
-//! - `seed000_10s_50khz`: the rectangular-wave mesh of the scipy reference (simulator alone at
-//!   several step bounds, and the signal generator on it).
+//! - `seed000_10s_50khz`: the rectangular-wave mesh of the scipy reference (simulator alone with
+//!   the default integrator and with the previous one, average acceleration at two sub-steps,
+//!   and the signal generator on it).
 //! - `seed000_mesh_table_10s_50khz`: the chain `gearcm simulate` runs on
 //!   `datasets/scenarios/seed000-healthy.toml` (potential-energy [`MeshTable`] of
 //!   `datasets/gears/spur-22-133.toml`, built with the same constructors as
-//!   `src/cli/simulate.rs`): the simulator alone, all channels (housing acceleration through the
+//!   `src/cli/simulate.rs`): the simulator alone (default and previous integrator), all channels (housing acceleration through the
 //!   transfer path with noise, tacho train, DTE, mesh force), and all channels written to an
 //!   MCAP log in the temporary directory. The table and the log's set-up are built inside each
 //!   iteration, as in the command.
@@ -38,7 +39,7 @@ const DURATION_S: f64 = 10.0;
 /// The `rectangular_friction` scenario of tests/python/dynamics_reference.py: seed 000 pair,
 /// bearing damping 1e4 N s/m, zeta 0.07, mu 0.05, contact ratio 1.6 with 1.2e9 / 1.8e9 N/m,
 /// 1500 rpm, 1000 N m.
-fn simulator(max_period_error: Option<f64>) -> Simulator<RectangularMesh, OperatingProfile> {
+fn simulator(previous_default: bool) -> Simulator<RectangularMesh, OperatingProfile> {
     let params = SpurPairParams::seed_000(1e4, 0.07, 0.05);
     let pb = TAU * params.pinion_base_radius_m / 22.0;
     let mesh = RectangularMesh::new(
@@ -56,8 +57,8 @@ fn simulator(max_period_error: Option<f64>) -> Simulator<RectangularMesh, Operat
     )
     .unwrap();
     let mut config = SimulatorConfig::new(FS);
-    if let Some(e) = max_period_error {
-        config.max_period_error = e;
+    if previous_default {
+        average_acceleration(&mut config);
     }
     Simulator::new(SpurPairModel::new(params).unwrap(), mesh, drive, config).unwrap()
 }
@@ -67,19 +68,17 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("seed000_10s_50khz");
     group.sample_size(10);
     group.throughput(Throughput::Elements(samples as u64));
-    for (name, error) in [
-        ("simulator_default", None),
-        ("simulator_period_error_1pct", Some(0.01)),
-        ("simulator_period_error_4pct", Some(0.04)),
-        ("simulator_period_error_20pct", Some(0.2)),
+    for (name, previous) in [
+        ("simulator_default", false),
+        ("simulator_average_acceleration", true),
     ] {
         eprintln!(
             "{name}: {} sub-steps per sample",
-            simulator(error).substeps()
+            simulator(previous).substeps()
         );
         group.bench_function(name, |b| {
             b.iter(|| {
-                let mut sim = simulator(error);
+                let mut sim = simulator(previous);
                 let mut acc = 0.0;
                 for _ in 0..samples {
                     acc += sim.step().dte_m;
@@ -100,7 +99,7 @@ fn bench(c: &mut Criterion) {
             )
             .unwrap();
             let mut g = SignalGenerator::new(
-                simulator(None),
+                simulator(false),
                 ForceMix::pinion_bearing(0.3),
                 path,
                 SensorNoise::new(0.05, 1).unwrap(),
@@ -121,6 +120,15 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// The integrator before the averaged table, for the side-by-side figures: average
+/// acceleration (beta 1/4) at 4 % period error on the highest mode (two sub-steps per sample
+/// for the seed pair at 50 kHz), the table point-sampled.
+fn average_acceleration(config: &mut SimulatorConfig) {
+    config.newmark_beta = 0.25;
+    config.max_period_error = 0.04;
+    config.average_table_over_step = false;
+}
+
 /// Positions per mesh period of the table, as `gearcm simulate` (`TABLE_POSITIONS_PER_PERIOD`).
 const TABLE_POSITIONS_PER_PERIOD: usize = 200;
 /// Tachometer duty and level, as `gearcm simulate` (`TACHO_DUTY`, `TACHO_HIGH_V`).
@@ -135,7 +143,10 @@ fn seed_scenario() -> LoadedScenario {
 
 /// The simulator of `gearcm simulate` for `scenario` (constant speed and torque, as in the
 /// healthy seed scenario).
-fn table_simulator(scenario: &LoadedScenario) -> Simulator<MeshTable, OperatingProfile> {
+fn table_simulator(
+    scenario: &LoadedScenario,
+    previous_default: bool,
+) -> Simulator<MeshTable, OperatingProfile> {
     let f = &scenario.file;
     let (op, dy) = (&f.operating, &f.dynamics);
     let (pair, _warnings) = PairGeometry::new(scenario.gear.spec.clone()).unwrap();
@@ -161,7 +172,11 @@ fn table_simulator(scenario: &LoadedScenario) -> Simulator<MeshTable, OperatingP
     let mesh = MeshModel::new(pair, Quadrature::default());
     let load_n = mesh.load_from_torque(op.torque_nm);
     let table = MeshTable::new(&mesh, TABLE_POSITIONS_PER_PERIOD, load_n).unwrap();
-    Simulator::new(model, table, profile, SimulatorConfig::new(FS)).unwrap()
+    let mut config = SimulatorConfig::new(FS);
+    if previous_default {
+        average_acceleration(&mut config);
+    }
+    Simulator::new(model, table, profile, config).unwrap()
 }
 
 /// The signal generator of `gearcm simulate` for `scenario`.
@@ -177,7 +192,7 @@ fn table_generator(scenario: &LoadedScenario) -> SignalGenerator<MeshTable, Oper
         })
         .collect();
     SignalGenerator::new(
-        table_simulator(scenario),
+        table_simulator(scenario, false),
         ForceMix::pinion_bearing(sig.sensor_angle_deg.to_radians()),
         TransferPath::new(&modes, FS).unwrap(),
         SensorNoise::new(sig.noise_m_per_s2, sig.seed).unwrap(),
@@ -258,22 +273,28 @@ fn bench_mesh_table(c: &mut Criterion) {
     let out: PathBuf =
         std::env::temp_dir().join(format!("gearcm-bench-dynamics-{}.mcap", std::process::id()));
     eprintln!(
-        "mesh table chain: {} sub-steps per sample",
-        table_simulator(&scenario).substeps()
+        "mesh table chain: {} sub-steps per sample ({} for average acceleration)",
+        table_simulator(&scenario, false).substeps(),
+        table_simulator(&scenario, true).substeps()
     );
     let mut group = c.benchmark_group("seed000_mesh_table_10s_50khz");
     group.sample_size(10);
     group.throughput(Throughput::Elements(samples as u64));
-    group.bench_function("table_and_simulator", |b| {
-        b.iter(|| {
-            let mut sim = table_simulator(&scenario);
-            let mut acc = 0.0;
-            for _ in 0..samples {
-                acc += sim.step().dte_m;
-            }
-            black_box(acc)
-        })
-    });
+    for (name, previous) in [
+        ("table_and_simulator", false),
+        ("table_and_simulator_average_acceleration", true),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let mut sim = table_simulator(&scenario, previous);
+                let mut acc = 0.0;
+                for _ in 0..samples {
+                    acc += sim.step().dte_m;
+                }
+                black_box(acc)
+            })
+        });
+    }
     group.bench_function("all_channels", |b| {
         b.iter(|| black_box(run_channels(&scenario, samples, None)))
     });
