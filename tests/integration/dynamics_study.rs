@@ -170,8 +170,8 @@ fn housing_spectrum_has_mesh_lines_and_a_pinion_crack_adds_shaft_sidebands() {
     // 20 kHz onto multiples of 40 bins (440 h mod 16,000 is one, as 40 divides 440 and 16,000;
     // harmonics 108 and 110 at 59.4 and 60.5 kHz land on 440 -+ 40), so the even sidebands of
     // a healthy pair carry aliases whose size depends on how the step resolves 60 kHz. No mesh
-    // harmonic can land on an odd k. Tolerance: the healthy odd sidebands are leakage, 1e-7 to
-    // 2e-5 of their mesh line, the cracked ones 1e-2 to 4e-2 (factor 10 asked).
+    // harmonic can land on an odd k. Tolerance: the healthy odd sidebands are leakage, 3e-7 to
+    // 3e-6 of their mesh line, the cracked ones 1.4e-2 to 3.5e-2 (factor 10 asked).
     let healthy = amplitudes(&housing_signal(seed_000_pair()));
     let mut cracked_spec = seed_000_pair();
     cracked_spec.faults.push(gearcm::geometry::Fault {
