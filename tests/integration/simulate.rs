@@ -227,6 +227,55 @@ fn bad_scenarios_exit_2_naming_key_and_value_and_write_nothing() {
         &log,
         &["mesh damping ratio is -0.1"],
     );
+
+    // A Newmark beta outside (0, 1/2]: named with its value, nothing written.
+    assert_rejected(
+        &simulate(Path::new(HEALTHY), &log, &["--newmark-beta", "0.7"]),
+        &log,
+        &["Newmark beta is 0.7", "(0, 1/2]"],
+    );
+}
+
+#[test]
+fn integrator_flags_set_the_step_and_are_recorded() {
+    // The default for the seed pair at 50 kHz is one Fox-Goodwin step per sample (the highest
+    // mode, 9.97 kHz, at omega h = 1.25: period error 0.6 %, under the 1 % rule; two steps
+    // would be needed for beta 1/4 at 4 %, four at 1 %). `--substeps` replaces the rule, and
+    // the statistics converge: 1 and 8 sub-steps agree to the 0.5 % of the convergence
+    // criterion on the RMS.
+    let dir = test_dir("integrator");
+    let log = dir.join("run.mcap");
+    let default = json_of(&simulate(
+        Path::new(HEALTHY),
+        &log,
+        &["--duration-s", "0.5"],
+    ));
+    assert_eq!(default["substeps"], 1);
+    let fine = json_of(&simulate(
+        Path::new(HEALTHY),
+        &log,
+        &[
+            "--duration-s",
+            "0.5",
+            "--substeps",
+            "8",
+            "--newmark-beta",
+            "0.25",
+        ],
+    ));
+    assert_eq!(fine["substeps"], 8);
+    let (a, b) = (
+        default["dte_rms_m"].as_f64().unwrap(),
+        fine["dte_rms_m"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 5e-3 * b, "rms {a} vs {b}");
+    // Recorded in the log's metadata with the other overrides.
+    let bytes = std::fs::read(&log).unwrap();
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(
+        text.contains("\"substeps\":8") && text.contains("\"newmark_beta\":0.25"),
+        "overrides not in the metadata"
+    );
 }
 
 fn read_labels(path: &Path) -> DataFrame {
