@@ -348,7 +348,7 @@ fn one_step_per_sample_on_the_averaged_table_is_within_half_a_percent_of_sixteen
     // The default at 50 kHz: one Fox-Goodwin step per sample on the table averaged over the
     // step. Reference: 16 sub-steps (the statistics of 16 and 32 agree to 2e-4 in
     // `gearcm simulate --substeps`). Measured: standard deviation -0.2 %, peak-to-peak
-    // +0.2 %, RMS -0.02 %; the bound is the 0.5 % convergence criterion. The control:
+    // +0.3 %, RMS -0.02 %; the bound is the 0.5 % convergence criterion. The control:
     // the same step on the point-sampled table puts the standard deviation 0.6 % and the
     // peak-to-peak 1.5 % off, beyond it.
     let default = SimulatorConfig::new(50_000.0);
