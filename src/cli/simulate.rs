@@ -77,6 +77,10 @@ pub struct Args {
     /// acceleration.
     #[arg(long)]
     pub newmark_beta: Option<f64>,
+    /// Read the mesh table at each step's angle instead of averaging it over the step (the
+    /// aliasing comparison of `SimulatorConfig::average_table_over_step`).
+    #[arg(long)]
+    pub point_sampled_table: bool,
     /// Output MCAP log.
     #[arg(long)]
     pub out: PathBuf,
@@ -89,6 +93,8 @@ pub(crate) struct IntegratorOverrides {
     pub substeps: Option<u32>,
     /// Newmark beta.
     pub newmark_beta: Option<f64>,
+    /// Point samples of the mesh table instead of its average over a step.
+    pub point_sampled_table: bool,
 }
 
 /// Everything one run needs, after overrides: the scenario content, the gear text and spec.
@@ -250,6 +256,7 @@ fn prepare(input: &RunInput) -> CliResult<Prepared> {
     if let Some(beta) = input.integrator.newmark_beta {
         config.newmark_beta = beta;
     }
+    config.average_table_over_step = !input.integrator.point_sampled_table;
     let simulator = Simulator::new(model, table, profile, config)
         .with_context(|| format!("{at}: [dynamics]"))?;
     let substeps = simulator.substeps();
@@ -465,10 +472,12 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "duration_s": args.duration_s,
             "substeps": args.substeps,
             "newmark_beta": args.newmark_beta,
+            "point_sampled_table": args.point_sampled_table,
         }),
         integrator: IntegratorOverrides {
             substeps: args.substeps,
             newmark_beta: args.newmark_beta,
+            point_sampled_table: args.point_sampled_table,
         },
     };
     let _span = tracing::info_span!("simulate", scenario = %args.scenario.display()).entered();

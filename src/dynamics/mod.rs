@@ -88,7 +88,8 @@
 //! harmonics above half the step rate fold onto frequencies that are not mesh harmonics. So a
 //! tabulated mesh is averaged over the angle of one step
 //! ([`SimulatorConfig::average_table_over_step`]). On the seed 000 pair
-//! (`datasets/scenarios/seed000-healthy.toml`, 2 s, `gearcm simulate --json --substeps N`),
+//! (`datasets/scenarios/seed000-healthy.toml`, 2 s, `gearcm simulate --json --substeps N`,
+//! `--point-sampled-table`, `--newmark-beta 0.25`),
 //! one step per sample puts the DTE RMS within 0.03 % of its value at 32 sub-steps, the
 //! standard deviation within 0.2 % and the peak-to-peak within 0.3 %; without the average
 //! they are 0.05 %, 0.6 % and 1.5 % off. Average acceleration at two sub-steps, the previous

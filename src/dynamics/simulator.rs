@@ -72,12 +72,14 @@ pub struct SimulatorConfig {
     /// harmonics far above half the step rate, which fold onto frequencies that are not mesh
     /// harmonics. The average over one step is a box filter with zeros at the multiples of the
     /// step rate, where the folds that land near the mesh harmonics come from. Measured at one
-    /// step per sample (50 kHz) on healthy seed 000 logs (`gearcm features`, 1 s windows):
-    /// - at 1523 rpm, 437 N m the residual energy ratio was 0.12 point-sampled, 0.017 at two
-    ///   steps per sample, 0.018 averaged;
-    /// - at 1480 rpm, 450 N m (the demo's healthy log) the third-harmonic sideband ratio
-    ///   `ser_h3` was 0.020 with only the stiffness averaged, 0.0075 with the friction sums as
-    ///   well, 0.010 for average acceleration at two steps.
+    /// step per sample (50 kHz) on `datasets/scenarios/seed000-healthy-1523rpm.toml` and
+    /// `-1480rpm.toml` (`gearcm simulate [--point-sampled-table]`, then `gearcm features`;
+    /// median of four 1 s windows):
+    /// - 1523 rpm: residual energy ratio 0.040 point-sampled, 0.014 averaged (0.013 for
+    ///   average acceleration at two steps per sample);
+    /// - 1480 rpm, the demo's healthy operating point: energy ratio 0.071 against 0.0062, and
+    ///   the third-harmonic sideband ratio `ser_h3` 0.054 against 0.0075 (0.010 for average
+    ///   acceleration at two steps).
     ///
     /// It also converges faster: the DTE standard deviation at one step per sample is within
     /// 0.2 % of its value at 16 sub-steps (0.6 % point-sampled). The average vanishes with the
@@ -121,14 +123,15 @@ const STABILITY_MARGIN: f64 = 0.8;
 /// `cos(Omega h) = 1 - (omega h)^2 / (2 (1 + beta (omega h)^2))` (the eigenvalues of the
 /// scheme's amplification matrix; Hughes, *The Finite Element Method*, 2000, sec. 9.3).
 /// Positive when the period is lengthened (beta 1/4: about `(omega h)^2 / 12`), negative when
-/// shortened (beta 1/12: about `-(omega h)^4 / 480`); `None` beyond the stability limit.
+/// shortened (beta 1/12: about `-(omega h)^4 / 480`); `None` beyond the stability limit or for
+/// a negative or NaN `omega_h`.
 pub fn newmark_period_error(beta: f64, omega_h: f64) -> Option<f64> {
+    if omega_h == 0.0 {
+        return Some(0.0);
+    }
     let x2 = omega_h * omega_h;
     let cos = 1.0 - x2 / (2.0 * (1.0 + beta * x2));
-    if !(-1.0..=1.0).contains(&cos) || omega_h <= 0.0 {
-        return (omega_h == 0.0).then_some(0.0);
-    }
-    Some(omega_h / cos.acos() - 1.0)
+    (omega_h > 0.0 && (-1.0..=1.0).contains(&cos)).then(|| omega_h / cos.acos() - 1.0)
 }
 
 /// One output sample of the simulation.
@@ -570,7 +573,7 @@ pub struct Simulator<E: MeshExcitation, D: Drive> {
     governor_k: f64,
     governor_c: f64,
     gear_ratio: f64,
-    /// 1 / (M + h/2 C0 + h^2/4 K0), diagonal.
+    /// 1 / (M + h/2 C0 + beta h^2 K0), diagonal.
     inv_dynamic: [f64; DOF],
     /// Diagonal stiffness K0 (bearings and governor).
     k0: [f64; DOF],

@@ -276,6 +276,22 @@ fn integrator_flags_set_the_step_and_are_recorded() {
         text.contains("\"substeps\":8") && text.contains("\"newmark_beta\":0.25"),
         "overrides not in the metadata"
     );
+    // Point samples of the table instead of its average over the step: the DTE standard
+    // deviation moves (0.8 % over 2 s in `gearcm simulate --json`; more than 0.1 % asked), and
+    // the flag is recorded.
+    let point = json_of(&simulate(
+        Path::new(HEALTHY),
+        &log,
+        &["--duration-s", "0.5", "--point-sampled-table"],
+    ));
+    let (a, p) = (
+        default["dte_std_m"].as_f64().unwrap(),
+        point["dte_std_m"].as_f64().unwrap(),
+    );
+    eprintln!("std averaged {a}, point-sampled {p}");
+    assert!((a - p).abs() > 1e-3 * a, "std {a} vs {p}");
+    let bytes = std::fs::read(&log).unwrap();
+    assert!(String::from_utf8_lossy(&bytes).contains("\"point_sampled_table\":true"));
 }
 
 fn read_labels(path: &Path) -> DataFrame {
