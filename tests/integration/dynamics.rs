@@ -216,7 +216,9 @@ fn newmark_frequency_hz(f: f64, beta: f64, h: f64) -> f64 {
 
 #[test]
 fn newmark_frequency_of_average_acceleration_is_the_trapezoidal_map() {
-    // The closed form above against the trapezoidal rule's own (tan of half the angle).
+    // The closed form above against the trapezoidal rule's own (tan of half the angle). The two
+    // are the same identity; acos near 1 loses about eps / (w h)^2 relative (1e-12 at 100 Hz),
+    // so 1e-9 is rounding with margin, while beta 1/12 would differ by 0.6 % at 9965 Hz.
     let h = 1.0 / FS;
     for f in [100.0, 4300.0, 9965.0] {
         let trapezoidal = (2.0 / h) * (TAU * f * h / 2.0).atan() / TAU;

@@ -101,16 +101,15 @@ fn dte_std_grows_with_positive_pinion_shift_and_damping_lowers_the_fluctuation()
     }
 }
 
-/// Housing acceleration (noise-free) of the seed pair at 1500 rpm, 20 kHz, after 0.2 s of
-/// start-up, over exactly 20 pinion revolutions (16,000 samples: f_p = 25 Hz falls on bin 20,
-/// the mesh frequency 550 Hz on bin 440).
-fn housing_signal(spec: gearcm::geometry::PairSpec) -> Vec<f64> {
-    use gearcm::signal::{
-        Block, ForceMix, SensorNoise, SignalGenerator, StructuralMode, Tachometer, TransferPath,
-    };
-    let fs = 20_000.0;
+/// The seed pair `spec` at 1500 rpm and the study's gear torque, bearing damping 1e3 N s/m,
+/// mesh damping ratio 0.07, friction `mu`: its model, mesh table (128 positions per period)
+/// and drive.
+fn seed_pair_at_1500_rpm(
+    spec: gearcm::geometry::PairSpec,
+    mu: f64,
+) -> (SpurPairModel, MeshTable, OperatingProfile) {
     let (pair, _) = PairGeometry::new(spec).unwrap();
-    let mut params = SpurPairParams::seed_000(1e3, 0.07, 0.0);
+    let mut params = SpurPairParams::seed_000(1e3, 0.07, mu);
     params.pitch_point_roll_m = pair.pitch_point_m;
     let load_n = GEAR_TORQUE_NM / pair.gear.base_radius_m;
     let table = MeshTable::new(&MeshModel::new(pair, Quadrature::default()), 128, load_n).unwrap();
@@ -121,13 +120,19 @@ fn housing_signal(spec: gearcm::geometry::PairSpec) -> Vec<f64> {
         },
     )
     .unwrap();
-    let sim = Simulator::new(
-        SpurPairModel::new(params).unwrap(),
-        table,
-        drive,
-        SimulatorConfig::new(fs),
-    )
-    .unwrap();
+    (SpurPairModel::new(params).unwrap(), table, drive)
+}
+
+/// Housing acceleration (noise-free) of the seed pair at 1500 rpm, 20 kHz, after 0.2 s of
+/// start-up, over exactly 20 pinion revolutions (16,000 samples: f_p = 25 Hz falls on bin 20,
+/// the mesh frequency 550 Hz on bin 440).
+fn housing_signal(spec: gearcm::geometry::PairSpec) -> Vec<f64> {
+    use gearcm::signal::{
+        Block, ForceMix, SensorNoise, SignalGenerator, StructuralMode, Tachometer, TransferPath,
+    };
+    let fs = 20_000.0;
+    let (model, table, drive) = seed_pair_at_1500_rpm(spec, 0.0);
+    let sim = Simulator::new(model, table, drive, SimulatorConfig::new(fs)).unwrap();
     let mode = StructuralMode {
         frequency_hz: 3000.0,
         damping_ratio: 0.05,
@@ -221,19 +226,7 @@ fn cracked_run(mu: f64, through_closure: bool) -> Vec<(f64, f64)> {
         member: gearcm::geometry::Member::Pinion,
         tooth: 0,
     });
-    let (pair, _) = PairGeometry::new(spec).unwrap();
-    let mut params = SpurPairParams::seed_000(1e3, 0.07, mu);
-    params.pitch_point_roll_m = pair.pitch_point_m;
-    let load_n = GEAR_TORQUE_NM / pair.gear.base_radius_m;
-    let table = MeshTable::new(&MeshModel::new(pair, Quadrature::default()), 128, load_n).unwrap();
-    let drive = OperatingProfile::new(
-        SpeedProfile::Constant { speed_rpm: 1500.0 },
-        TorqueProfile::Constant {
-            torque_nm: GEAR_TORQUE_NM,
-        },
-    )
-    .unwrap();
-    let model = SpurPairModel::new(params).unwrap();
+    let (model, table, drive) = seed_pair_at_1500_rpm(spec, mu);
     // Point samples of the table, as `MeshTable::at` gives them (the default averages the table
     // over a step, which a closure cannot see).
     let mut config = SimulatorConfig::new(20_000.0);
