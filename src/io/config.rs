@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::source::Source;
 use crate::geometry::{
     Fault, FaultKind, GearSpec, LeadCrowning, Material, Member, PairSpec, Relief, RootModel,
     rad_from_deg,
@@ -201,9 +202,14 @@ pub struct LoadedGear {
 
 /// Reads and converts a gear file.
 pub fn load_gear_file(path: &Path) -> Result<LoadedGear, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+    load_gear_file_from(Source::Files, path)
+}
+
+/// Reads and converts a gear file of `source` (the file system or the bundled datasets).
+pub fn load_gear_file_from(source: Source, path: &Path) -> Result<LoadedGear, ConfigError> {
+    let text = source.read_to_string(path).map_err(|e| ConfigError::Read {
         path: path.to_path_buf(),
-        source,
+        source: e,
     })?;
     let spec = parse_gear_file(&text, path)?;
     Ok(LoadedGear {

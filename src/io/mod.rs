@@ -2,9 +2,11 @@
 //! touch file formats; the numeric modules see plain SI types.
 
 pub mod atomic;
+pub mod bundled;
 pub mod config;
 pub mod csv_log;
 pub mod feature_table;
 pub mod mcap;
 pub mod scenario;
+pub mod source;
 pub mod table;

@@ -38,7 +38,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::config::{ConfigError, LoadedGear, load_gear_file};
+use super::config::{ConfigError, LoadedGear, load_gear_file_from};
+use super::source::{Source, relative_to};
 
 /// What can be wrong with a scenario file.
 #[derive(Debug, thiserror::Error)]
@@ -180,17 +181,18 @@ pub struct LoadedScenario {
 }
 
 /// Parses a scenario's text (`path` is used in messages and to resolve `gear_file`) and loads
-/// its gear file.
-pub fn parse_scenario(text: &str, path: &Path) -> Result<LoadedScenario, ScenarioError> {
+/// its gear file from `source`.
+pub fn parse_scenario(
+    source: Source,
+    text: &str,
+    path: &Path,
+) -> Result<LoadedScenario, ScenarioError> {
     let file: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
         path: path.to_path_buf(),
         message: e.to_string().trim_end().replace('\n', " "),
     })?;
-    let gear_path = path
-        .parent()
-        .unwrap_or_else(|| Path::new("."))
-        .join(&file.gear_file);
-    let gear = load_gear_file(&gear_path).map_err(|source| ScenarioError::Gear {
+    let gear_path = relative_to(path, &file.gear_file);
+    let gear = load_gear_file_from(source, &gear_path).map_err(|source| ScenarioError::Gear {
         path: path.to_path_buf(),
         gear_file: file.gear_file.clone(),
         source: Box::new(source),
@@ -205,9 +207,17 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<LoadedScenario, Scenari
 
 /// Reads a scenario file and the gear file it names.
 pub fn load_scenario(path: &Path) -> Result<LoadedScenario, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_scenario(&text, path)
+    load_scenario_from(Source::Files, path)
+}
+
+/// Reads a scenario file of `source` (the file system or the bundled datasets) and the gear
+/// file it names, from the same source.
+pub fn load_scenario_from(source: Source, path: &Path) -> Result<LoadedScenario, ScenarioError> {
+    let text = source
+        .read_to_string(path)
+        .map_err(|e| ScenarioError::Read {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
+    parse_scenario(source, &text, path)
 }
