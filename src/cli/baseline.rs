@@ -9,9 +9,10 @@ use serde_json::json;
 use crate::baseline::{
     Baseline, BaselineKind, BaselineOptions, DEFAULT_MIN_WINDOWS, FeatureSet, GearIdentity,
 };
-use crate::io::config::load_gear_file;
+use crate::io::config::load_gear_file_from;
 use crate::io::feature_table::{read_feature_table, table_to_set};
 use crate::io::scenario::load_scenario;
+use crate::io::source::Source;
 
 use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
 use super::simulate::{RunInput, execute};
@@ -154,7 +155,12 @@ pub(crate) fn merge(set: &mut FeatureSet, more: FeatureSet) {
 
 /// The identity of a gear file.
 pub(crate) fn identity(path: &Path) -> CliResult<GearIdentity> {
-    let g = load_gear_file(path)?;
+    identity_from(Source::Files, path)
+}
+
+/// The identity of a gear file of `source`.
+pub(crate) fn identity_from(source: Source, path: &Path) -> CliResult<GearIdentity> {
+    let g = load_gear_file_from(source, path)?;
     Ok(GearIdentity {
         name: g.spec.name.clone(),
         pinion_teeth: g.spec.pinion.teeth,

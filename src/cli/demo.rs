@@ -8,8 +8,10 @@
 //! 4. `report`: the HTML report, the flag table and one analysis MCAP per log for the
 //!    dashboards.
 //!
-//! Everything is reproducible: the sweeps fix every seed, and each log's metadata holds its
-//! scenario, seed and gear file.
+//! The sweeps, scenarios and gear file are the bundled ones compiled into the binary
+//! ([`crate::io::bundled`]), so the demo runs from any directory; `--datasets DIR` reads them
+//! from DIR instead. Everything is reproducible: the sweeps fix every seed, and each log's
+//! metadata holds its scenario, seed and gear file.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -19,9 +21,11 @@ use serde_json::json;
 
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions};
 use crate::flags::CompareOptions;
+use crate::io::bundled;
 use crate::io::feature_table::table_to_set;
+use crate::io::source::Source;
 
-use super::baseline::{identity, write_baseline};
+use super::baseline::{identity_from, write_baseline};
 use super::compare::{compare_inputs, flag_table, verdict_json};
 use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
 use super::generate::{self, generate};
@@ -31,17 +35,19 @@ use super::{CliResult, print_json};
 /// Arguments of `gearcm demo`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gearcm demo\n  gearcm demo --out /tmp/demo --json\n\n\
-Run from the gearcm checkout (the bundled sweeps are in datasets/sweeps/), or point \
---datasets at that folder."
+    after_help = "Examples:\n  gearcm demo\n  gearcm demo --out /tmp/demo --json\n  \
+gearcm datasets export my-datasets && gearcm demo --datasets my-datasets\n\n\
+The bundled sweeps (sweeps/demo-fleet.toml, demo-faults.toml, demo-mods.toml), their scenario \
+and gear file are compiled into gearcm, so the demo runs from any directory. --datasets DIR \
+reads them from DIR instead, laid out as `gearcm datasets export DIR` writes them."
 )]
 pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "gearcm-demo")]
     pub out: PathBuf,
-    /// The bundled `datasets` folder.
-    #[arg(long, default_value = "datasets")]
-    pub datasets: PathBuf,
+    /// A datasets folder to read the sweeps from (default: the bundled datasets).
+    #[arg(long, value_name = "DIR")]
+    pub datasets: Option<PathBuf>,
     /// Feature window (s).
     #[arg(long, default_value_t = 1.0)]
     pub window_s: f64,
@@ -56,20 +62,26 @@ fn step(quiet: bool, t0: Instant, what: &str) {
 /// Runs `gearcm demo`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let t0 = Instant::now();
-    let sweeps = args.datasets.join("sweeps");
+    // Bundled files are shown under datasets/, the path they have in the source tree.
+    let (source, datasets) = match &args.datasets {
+        Some(dir) => (Source::Files, dir.clone()),
+        None => (Source::Bundled, PathBuf::from(bundled::ROOT)),
+    };
+    let sweeps = datasets.join("sweeps");
     let sweep = |name: &str| -> CliResult<PathBuf> {
         let p = sweeps.join(name);
-        if !p.is_file() {
+        if !source.is_file(&p) {
             bail!(
-                "{}: bundled sweep not found: run `gearcm demo` from the gearcm checkout or give --datasets",
-                p.display()
+                "{}: demo sweep not found in --datasets {}: `gearcm datasets export DIR` writes the bundled ones out",
+                p.display(),
+                datasets.display()
             );
         }
         Ok(p)
     };
     let fleet_sweep = sweep("demo-fleet.toml")?;
     let check_sweeps = [sweep("demo-faults.toml")?, sweep("demo-mods.toml")?];
-    let gear_file = args.datasets.join("gears/spur-22-133.toml");
+    let gear_file = datasets.join("gears/spur-22-133.toml");
     let out = &args.out;
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
@@ -84,6 +96,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             sweep: fleet_sweep.clone(),
             out: out.join("fleet"),
         },
+        source,
         json_out,
     )?;
     let mut check_logs = Vec::new();
@@ -98,6 +111,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 sweep: s.clone(),
                 out: out.join(if i == 0 { "check-faults" } else { "check-mods" }),
             },
+            source,
             json_out,
         )?;
         check_logs.extend(g.logs.into_iter().map(|(p, ..)| p));
@@ -127,7 +141,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         &set,
         BaselineKind::DataDriven,
         BaselineOptions::default(),
-        Some(identity(&gear_file)?),
+        Some(identity_from(source, &gear_file)?),
         vec![features_path.display().to_string()],
     )?;
     let baseline_path = write_baseline(&baseline, &out.join("baseline.json"))?;

@@ -21,6 +21,7 @@ use crate::flags::{CompareOptions, Finding, Level};
 use crate::geometry::PairGeometry;
 use crate::io::feature_table::table_to_set;
 use crate::io::scenario::load_scenario;
+use crate::io::source::Source;
 
 use super::compare::compare_inputs;
 use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
@@ -160,6 +161,7 @@ pub(crate) fn run(
                 sweep: path,
                 out: out.join(&s.name),
             },
+            Source::Files,
             json_out,
         )?;
         Ok(g.logs.into_iter().map(|(p, ..)| p).collect())

@@ -57,7 +57,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::geometry::{Fault, FaultKind, Member, Relief};
-use crate::io::scenario::{LoadedScenario, load_scenario};
+use crate::io::scenario::{LoadedScenario, load_scenario_from};
+use crate::io::source::{Source, relative_to};
 use crate::io::table::{Column, Table};
 
 use super::simulate::{RunInput, RunOutcome, execute};
@@ -560,7 +561,7 @@ pub(crate) struct Generated {
 
 /// Runs `gearcm generate`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
-    let g = generate(args, json_out)?;
+    let g = generate(args, Source::Files, json_out)?;
     let ok = g.logs.len();
     if json_out {
         print_json(&json!({
@@ -584,21 +585,18 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     Ok(0)
 }
 
-/// Runs a sweep (progress bar unless `quiet`); errors when every point fails.
-pub(crate) fn generate(args: &Args, quiet: bool) -> CliResult<Generated> {
+/// Runs a sweep of `source` (progress bar unless `quiet`); errors when every point fails.
+pub(crate) fn generate(args: &Args, source: Source, quiet: bool) -> CliResult<Generated> {
     let json_out = quiet;
     let at = args.sweep.display().to_string();
-    let text = std::fs::read_to_string(&args.sweep)
+    let text = source
+        .read_to_string(&args.sweep)
         .with_context(|| format!("{at}: cannot read the file"))?;
     let sweep: SweepFile = toml::from_str(&text)
         .map_err(|e| anyhow::anyhow!("{at}: {}", e.to_string().trim_end().replace('\n', " ")))?;
-    let base_path = args
-        .sweep
-        .parent()
-        .unwrap_or_else(|| Path::new("."))
-        .join(&sweep.base);
-    let base =
-        load_scenario(&base_path).with_context(|| format!("{at}: base = \"{}\"", sweep.base))?;
+    let base_path = relative_to(&args.sweep, &sweep.base);
+    let base = load_scenario_from(source, &base_path)
+        .with_context(|| format!("{at}: base = \"{}\"", sweep.base))?;
     let points = expand(&sweep);
     if points.is_empty() {
         anyhow::bail!("{at}: the sweep has no point (an empty list in [grid] or draws = 0)");

@@ -1,4 +1,5 @@
-//! `gearcm baseline`, `compare`, `report`, `demo` and `study detection` from the outside.
+//! `gearcm baseline`, `compare`, `report` and `study detection` from the outside (`demo`:
+//! `installed.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -303,41 +304,6 @@ fn model_based_baseline_from_the_scenario() {
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(b["model"]["runs"], "3");
     assert_eq!(b["gear"]["gear_teeth"], 133);
-}
-
-#[test]
-fn demo_runs_the_whole_pipeline_and_tells_the_classes_apart() {
-    let out = tmp("demo");
-    let o = run(&["demo", "--out", s(&out), "--json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let j = json(&o);
-    let report = PathBuf::from(j["report"].as_str().unwrap());
-    assert!(report.is_file());
-    // The truth is in the bundled sweeps: demo-faults.toml is [none, crack 2 mm, crack 3.5 mm,
-    // spall, broken tooth]; demo-mods.toml is pinion shift [0, 0.3] x relief [0, 20 um], the
-    // first being the as-designed pair.
-    let expect = [
-        ("check-faults/log-0000.mcap", "healthy"),
-        ("check-faults/log-0001.mcap", "root_crack"),
-        ("check-faults/log-0002.mcap", "root_crack"),
-        ("check-faults/log-0003.mcap", "spall"),
-        ("check-faults/log-0004.mcap", "broken_tooth"),
-        ("check-mods/log-0000.mcap", "healthy"),
-        ("check-mods/log-0001.mcap", "modification_deviation"),
-        ("check-mods/log-0002.mcap", "modification_deviation"),
-        ("check-mods/log-0003.mcap", "modification_deviation"),
-    ];
-    let logs = j["logs"].as_array().unwrap();
-    assert_eq!(logs.len(), expect.len());
-    for (file, finding) in expect {
-        let l = logs
-            .iter()
-            .find(|l| l["file"].as_str().unwrap().ends_with(file))
-            .unwrap_or_else(|| panic!("{file} missing"));
-        assert_eq!(l["finding"], finding, "{file}: {l}");
-        assert_eq!(l["status"] == "ok", finding == "healthy", "{file}: {l}");
-    }
-    assert_eq!(j["analysis_logs"].as_array().unwrap().len(), expect.len());
 }
 
 #[test]
