@@ -7,10 +7,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::geometry::{
-    Fault, FaultKind, GearSpec, LeadCrowning, Material, Member, PairSpec, Relief, RootModel,
-    rad_from_deg,
-};
+use super::fault::FaultConfig;
+use crate::geometry::{GearSpec, LeadCrowning, Material, PairSpec, Relief, RootModel, rad_from_deg};
 
 /// Why a configuration file cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -147,30 +145,6 @@ pub struct GearConfig {
     pub lead: Option<LeadConfig>,
 }
 
-/// `[[fault]]` of a gear file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FaultConfig {
-    /// `root_crack`, `spall`, `broken_tooth` or `missing_tooth`.
-    pub kind: String,
-    /// `pinion` or `gear`.
-    pub member: Member,
-    /// Tooth index.
-    pub tooth: u32,
-    /// Root crack depth (mm).
-    pub depth_mm: Option<f64>,
-    /// Root crack direction from the tooth centreline (deg, default 45).
-    pub angle_deg: Option<f64>,
-    /// Spall width across the face (mm).
-    pub width_mm: Option<f64>,
-    /// Spall length along the profile (mm).
-    pub length_mm: Option<f64>,
-    /// Spall centre radius (mm, default: the operating pitch radius).
-    pub centre_radius_mm: Option<f64>,
-    /// Broken tooth: height lost from the tip (mm).
-    pub lost_height_mm: Option<f64>,
-}
-
 /// A whole gear file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -273,64 +247,15 @@ impl GearFile {
                 circular_arc: l.circular_arc,
             }),
         };
-        let mut faults = Vec::new();
-        for (i, f) in self.fault.iter().enumerate() {
-            let key = |k: &str| format!("fault[{i}].{k}");
-            let need = |k: &str, v: Option<f64>| {
-                v.ok_or_else(|| {
-                    value_err(&key(k), "missing".into(), &format!("{} needs {k}", f.kind))
-                })
-            };
-            let allowed: &[&str] = match f.kind.as_str() {
-                "root_crack" => &["depth_mm", "angle_deg"],
-                "spall" => &["width_mm", "length_mm", "centre_radius_mm"],
-                "broken_tooth" => &["lost_height_mm"],
-                "missing_tooth" => &[],
-                other => {
-                    return Err(value_err(
-                        &key("kind"),
-                        format!("\"{other}\""),
-                        "expected root_crack, spall, broken_tooth or missing_tooth",
-                    ));
-                }
-            };
-            for (name, set) in [
-                ("depth_mm", f.depth_mm.is_some()),
-                ("angle_deg", f.angle_deg.is_some()),
-                ("width_mm", f.width_mm.is_some()),
-                ("length_mm", f.length_mm.is_some()),
-                ("centre_radius_mm", f.centre_radius_mm.is_some()),
-                ("lost_height_mm", f.lost_height_mm.is_some()),
-            ] {
-                if set && !allowed.contains(&name) {
-                    return Err(value_err(
-                        &key(name),
-                        "set".into(),
-                        &format!("a {} fault has no {name}; its keys are {allowed:?}", f.kind),
-                    ));
-                }
-            }
-            let kind = match f.kind.as_str() {
-                "root_crack" => FaultKind::RootCrack {
-                    depth_m: need("depth_mm", f.depth_mm)? * 1e-3,
-                    angle_rad: rad_from_deg(f.angle_deg.unwrap_or(45.0)),
-                },
-                "spall" => FaultKind::Spall {
-                    width_m: need("width_mm", f.width_mm)? * 1e-3,
-                    length_m: need("length_mm", f.length_mm)? * 1e-3,
-                    centre_radius_m: f.centre_radius_mm.map(|v| v * 1e-3),
-                },
-                "broken_tooth" => FaultKind::BrokenTooth {
-                    lost_height_m: need("lost_height_mm", f.lost_height_mm)? * 1e-3,
-                },
-                _ => FaultKind::MissingTooth,
-            };
-            faults.push(Fault {
-                kind,
-                member: f.member,
-                tooth: f.tooth,
-            });
-        }
+        let faults = self
+            .fault
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                f.to_fault(&format!("fault[{i}]"))
+                    .map_err(|e| value_err(&e.key, e.value, &e.expected))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(PairSpec {
             name: self.name,
             module_m: self.pair.module_mm * 1e-3,

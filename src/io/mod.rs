@@ -2,9 +2,12 @@
 //! touch file formats; the numeric modules see plain SI types.
 
 pub mod atomic;
+pub mod baseline_file;
 pub mod config;
 pub mod csv_log;
+pub mod fault;
 pub mod feature_table;
 pub mod mcap;
 pub mod scenario;
+pub mod sweep;
 pub mod table;

@@ -31,14 +31,21 @@
 //! modal_mass_kg = 20.0
 //! ```
 //!
-//! Unknown keys are refused. Values are checked where they are used (the dynamics and signal
-//! stages name the offending value); this module checks only what they cannot (file paths).
+//! Unknown keys are refused. A scenario (after any overrides) becomes a [`RunPlan`] through
+//! [`RunRequest::into_plan`], which checks what needs the scenario as a whole (sample count,
+//! Nyquist limit of the mesh harmonics, transient, torque sign) and names the file, the key and
+//! the value; the dynamics and signal stages check their own parameters.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::config::{ConfigError, LoadedGear, load_gear_file};
+use super::mcap::MIN_BLOCK_LEN;
+use crate::geometry::PairSpec;
+
+/// Highest mesh harmonic the sample rate must resolve: `f_s > 2 * 3 * f_mesh`.
+pub const RESOLVED_MESH_HARMONIC: f64 = 3.0;
 
 /// What can be wrong with a scenario file.
 #[derive(Debug, thiserror::Error)]
@@ -70,6 +77,18 @@ pub enum ScenarioError {
         /// What went wrong with it.
         #[source]
         source: Box<ConfigError>,
+    },
+    /// A value that cannot make a run.
+    #[error("{path}: {key} = {value}: {expected}")]
+    Value {
+        /// The file the value came from (the scenario, or the sweep that set it).
+        path: PathBuf,
+        /// The key.
+        key: String,
+        /// The offending value.
+        value: String,
+        /// What would be right.
+        expected: String,
     },
 }
 
@@ -210,4 +229,175 @@ pub fn load_scenario(path: &Path) -> Result<LoadedScenario, ScenarioError> {
         source,
     })?;
     parse_scenario(&text, path)
+}
+
+impl LoadedScenario {
+    /// The run of this scenario as written, labelled with its `label`; callers change its
+    /// fields (overrides, sweep points) before [`RunRequest::into_plan`].
+    pub fn request(&self) -> RunRequest {
+        RunRequest {
+            source: self.path.clone(),
+            scenario_text: self.text.clone(),
+            scenario: self.file.clone(),
+            gear_text: self.gear.text.clone(),
+            spec: self.gear.spec.clone(),
+            label: self.file.label.clone(),
+            overrides: serde_json::Value::Null,
+            integrator: IntegratorSettings::default(),
+        }
+    }
+}
+
+/// Integrator settings that replace the defaults of
+/// [`SimulatorConfig::new`](crate::dynamics::SimulatorConfig::new).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct IntegratorSettings {
+    /// Newmark sub-steps per sample instead of the step rule.
+    pub substeps: Option<u32>,
+    /// Newmark beta (gamma is 1/2).
+    pub newmark_beta: Option<f64>,
+    /// Point samples of the mesh table instead of its average over a step.
+    pub point_sampled_table: bool,
+}
+
+/// One run as asked for: the scenario after overrides, the gear pair, the label and what was
+/// overridden. Not yet checked.
+#[derive(Debug, Clone)]
+pub struct RunRequest {
+    /// The file named in messages (the scenario, or the sweep that made the run).
+    pub source: PathBuf,
+    /// The scenario file's text (metadata `scenario`).
+    pub scenario_text: String,
+    /// The scenario after overrides.
+    pub scenario: ScenarioFile,
+    /// The gear file's text (metadata `gear`).
+    pub gear_text: String,
+    /// The gear pair after overrides.
+    pub spec: PairSpec,
+    /// The label written into the log.
+    pub label: String,
+    /// What was overridden (metadata `config`, beside the resolved scenario).
+    pub overrides: serde_json::Value,
+    /// Integrator settings.
+    pub integrator: IntegratorSettings,
+}
+
+/// A checked run: a [`RunRequest`] whose values can make a log.
+#[derive(Debug, Clone)]
+pub struct RunPlan {
+    request: RunRequest,
+    samples: u64,
+}
+
+impl RunRequest {
+    /// Checks the request as a whole: a positive sample rate and duration, at least one block
+    /// of [`MIN_BLOCK_LEN`] samples, a transient shorter than the run, a sample rate above
+    /// `2 x 3 x` the highest mesh frequency (the third harmonic below Nyquist) and a positive
+    /// pinion torque.
+    ///
+    /// ```
+    /// use gearcm::io::scenario::load_scenario;
+    /// let loaded = load_scenario(std::path::Path::new(concat!(
+    ///     env!("CARGO_MANIFEST_DIR"),
+    ///     "/datasets/scenarios/seed000-healthy.toml"
+    /// )))
+    /// .unwrap();
+    /// assert!(loaded.request().into_plan().is_ok());
+    /// let mut fast = loaded.request();
+    /// fast.scenario.operating.speed_rpm = 30_000.0; // 11 kHz mesh: 50 kHz is too slow
+    /// let e = fast.into_plan().unwrap_err().to_string();
+    /// assert!(e.contains("signal.sample_rate_hz = 50000"), "{e}");
+    /// ```
+    pub fn into_plan(self) -> Result<RunPlan, ScenarioError> {
+        let bad = |key: &str, value: String, expected: String| ScenarioError::Value {
+            path: self.source.clone(),
+            key: key.to_string(),
+            value,
+            expected,
+        };
+        let f = &self.scenario;
+        let (sig, op, dy) = (&f.signal, &f.operating, &f.dynamics);
+        let fs = sig.sample_rate_hz;
+        if !(fs.is_finite() && fs > 0.0) {
+            return Err(bad(
+                "signal.sample_rate_hz",
+                fs.to_string(),
+                "it must be a positive number of Hz".into(),
+            ));
+        }
+        let d = sig.duration_s;
+        if !(d.is_finite() && d > 0.0) {
+            return Err(bad(
+                "signal.duration_s",
+                d.to_string(),
+                "it must be a positive number of seconds".into(),
+            ));
+        }
+        let samples = (d * fs).round() as u64;
+        if samples < MIN_BLOCK_LEN as u64 {
+            return Err(bad(
+                "signal.duration_s",
+                format!("{d} at {fs} Hz gives {samples} samples"),
+                format!(
+                    "a log needs at least one block of {MIN_BLOCK_LEN} samples, so the duration must be at least {:.6} s",
+                    MIN_BLOCK_LEN as f64 / fs
+                ),
+            ));
+        }
+        if !(dy.transient_s.is_finite() && dy.transient_s >= 0.0 && dy.transient_s < d) {
+            return Err(bad(
+                "dynamics.transient_s",
+                dy.transient_s.to_string(),
+                format!("it must be at least 0 and below the duration {d} s"),
+            ));
+        }
+        let z1 = f64::from(self.spec.pinion.teeth);
+        let top_rpm = op.speed_rpm.max(op.speed_end_rpm.unwrap_or(op.speed_rpm));
+        let top_mesh_hz = top_rpm / 60.0 * z1;
+        let needed_hz = 2.0 * RESOLVED_MESH_HARMONIC * top_mesh_hz;
+        if fs <= needed_hz {
+            return Err(bad(
+                "signal.sample_rate_hz",
+                fs.to_string(),
+                format!(
+                    "it must exceed 2 x 3 x the mesh frequency ({top_mesh_hz} Hz at {top_rpm} rpm) = {needed_hz} Hz so that the third mesh harmonic lies below Nyquist; use at least {} Hz or a lower speed",
+                    (needed_hz / 1000.0).floor() * 1000.0 + 1000.0
+                ),
+            ));
+        }
+        if !(op.torque_nm > 0.0) {
+            return Err(bad(
+                "operating.torque_nm",
+                op.torque_nm.to_string(),
+                "the pinion torque must be positive (the model has no back-flank contact)".into(),
+            ));
+        }
+        Ok(RunPlan {
+            request: self,
+            samples,
+        })
+    }
+}
+
+impl RunPlan {
+    /// The checked request.
+    pub fn request(&self) -> &RunRequest {
+        &self.request
+    }
+
+    /// Samples per channel: `round(duration_s * sample_rate_hz)`, at least [`MIN_BLOCK_LEN`].
+    pub fn samples(&self) -> u64 {
+        self.samples
+    }
+
+    /// Mesh frequency at the start speed (Hz): `n_1 / 60 * z_1`.
+    pub fn mesh_frequency_hz(&self) -> f64 {
+        self.request.scenario.operating.speed_rpm / 60.0 * f64::from(self.request.spec.pinion.teeth)
+    }
+
+    /// Mesh frequency at the end of the run (Hz).
+    pub fn mesh_frequency_end_hz(&self) -> f64 {
+        let op = &self.request.scenario.operating;
+        op.speed_end_rpm.unwrap_or(op.speed_rpm) / 60.0 * f64::from(self.request.spec.pinion.teeth)
+    }
 }
