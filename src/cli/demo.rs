@@ -17,16 +17,20 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use serde_json::json;
 
-use crate::baseline::{Baseline, BaselineKind, BaselineOptions};
+use crate::baseline::{Baseline, BaselineKind, BaselineOptions, FeatureSet};
 use crate::flags::CompareOptions;
-use crate::io::feature_table::table_to_set;
+use crate::io::baseline_file::write_baseline;
+use crate::io::feature_table::table_from_rows;
+use crate::io::sweep::load_sweep;
+use crate::pipeline::compare::compare_inputs;
+use crate::pipeline::extract::{ExtractSettings, extract_files};
+use crate::pipeline::flag_table::flag_table;
+use crate::pipeline::generate::{Generated, generate};
+use crate::pipeline::report::{report_data, write_analysis_logs, write_report};
+use crate::pipeline::{Warnings, no_progress};
 
-use super::baseline::{identity, write_baseline};
-use super::compare::{compare_inputs, flag_table, verdict_json};
-use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
-use super::generate::{self, generate};
-use super::report::{report_data, write_analysis_logs, write_report};
-use super::{CliResult, print_json};
+use super::common::{identity, progress_bar, say_extracted, verdict_json};
+use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm demo`.
 #[derive(Debug, clap::Args)]
@@ -53,6 +57,23 @@ fn step(quiet: bool, t0: Instant, what: &str) {
     }
 }
 
+/// Generates the sweep `path` into `out`, with a progress bar unless `quiet`.
+fn generate_sweep(path: &Path, out: &Path, quiet: bool) -> CliResult<Generated> {
+    let plan = load_sweep(path)?;
+    let bar = progress_bar(
+        plan.points.len(),
+        "{bar:40} {pos}/{len} logs {elapsed} (eta {eta})",
+        quiet,
+    );
+    let generated = generate(&plan, out, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let g = generated?;
+    for (file, e) in g.failures() {
+        eprintln!("error: {file}: {e}");
+    }
+    Ok(g)
+}
+
 /// Runs `gearcm demo`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let t0 = Instant::now();
@@ -71,21 +92,23 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let check_sweeps = [sweep("demo-faults.toml")?, sweep("demo-mods.toml")?];
     let gear_file = args.datasets.join("gears/spur-22-133.toml");
     let out = &args.out;
+    if !(args.window_s.is_finite() && args.window_s > 0.0) {
+        bail!(
+            "--window-s {}: the window length must be a finite positive number of seconds",
+            args.window_s
+        );
+    }
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let mut warnings = Warnings::default();
 
     step(
         json_out,
         t0,
         "simulating the healthy fleet (demo-fleet.toml)",
     );
-    let fleet = generate(
-        &generate::Args {
-            sweep: fleet_sweep.clone(),
-            out: out.join("fleet"),
-        },
-        json_out,
-    )?;
+    let fleet = generate_sweep(&fleet_sweep, &out.join("fleet"), json_out)?;
+    warnings.extend(&fleet.warnings);
     let mut check_logs = Vec::new();
     for (i, s) in check_sweeps.iter().enumerate() {
         step(
@@ -93,34 +116,28 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             t0,
             &format!("simulating the logs to check ({})", s.display()),
         );
-        let g = generate(
-            &generate::Args {
-                sweep: s.clone(),
-                out: out.join(if i == 0 { "check-faults" } else { "check-mods" }),
-            },
+        let g = generate_sweep(
+            s,
+            &out.join(if i == 0 { "check-faults" } else { "check-mods" }),
             json_out,
         )?;
-        check_logs.extend(g.logs.into_iter().map(|(p, ..)| p));
+        warnings.extend(&g.warnings);
+        check_logs.extend(g.logs().map(|(p, ..)| p));
     }
+    say_warnings(&warnings);
 
     step(json_out, t0, "extracting the fleet's features");
-    let input = InputArgs {
-        sample_rate_hz: None,
-        gear: None,
-        window_s: args.window_s,
-        shaft_hz: None,
-    };
-    let fleet_paths: Vec<PathBuf> = fleet.logs.iter().map(|(p, ..)| p.clone()).collect();
-    let settings = super::features::settings(&input, &fleet_paths)?;
-    let Extracted { rows, failed, .. } = extract(&fleet_paths, &settings, json_out);
-    if let Some((p, e)) = failed.first() {
-        bail!("{}: {e}", p.display());
+    let settings = ExtractSettings::windows_of(args.window_s);
+    let fleet_paths: Vec<PathBuf> = fleet.logs().map(|(p, ..)| p).collect();
+    let extracted = extract_files(&fleet_paths, &settings, &no_progress);
+    say_extracted(&extracted);
+    if let Some((p, e)) = extracted.failed.first() {
+        bail!("{p}: {e}");
     }
-    let table = feature_table(&rows);
-    let features_path = table
+    let features_path = table_from_rows(&extracted.rows)
         .write(&out.join("fleet-features.parquet"))
         .context("writing the fleet's feature table")?;
-    let set = table_to_set(&table, "fleet features", FEATURE_SCHEMA_VERSION)?;
+    let set = FeatureSet::from_rows(&extracted.rows);
 
     step(json_out, t0, "building the baseline");
     let baseline = Baseline::build(
@@ -139,11 +156,14 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     );
     let compared = compare_inputs(
         &check_logs,
-        &input,
+        &settings,
         &baseline,
         CompareOptions::default(),
-        json_out,
-    )?;
+        &no_progress,
+    );
+    for note in &compared.notes {
+        eprintln!("warning: {note}");
+    }
     let flags_path = flag_table(&compared.verdicts, &compared.options)
         .write(&out.join("flags.parquet"))
         .context("writing the flag table")?;
@@ -151,11 +171,11 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     step(json_out, t0, "writing the report and the analysis logs");
     let note = format!(
         "gearcm demo: baseline from {} healthy logs ({}), {} logs checked ({}, {}); every log's metadata holds its scenario, seed and gear file, so the run is reproducible.",
-        fleet.logs.len(),
-        rel(&fleet_sweep),
+        fleet_paths.len(),
+        fleet_sweep.display(),
         check_logs.len(),
-        rel(&check_sweeps[0]),
-        rel(&check_sweeps[1]),
+        check_sweeps[0].display(),
+        check_sweeps[1].display(),
     );
     let data = report_data(
         "gearcm demo: seed 000 spur pair 22/133",
@@ -174,8 +194,9 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "flags": flags_path.display().to_string(),
             "fleet_features": features_path.display().to_string(),
             "analysis_logs": analysis.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
-            "fleet_logs": fleet.logs.len(),
+            "fleet_logs": fleet_paths.len(),
             "logs": compared.verdicts.iter().map(verdict_json).collect::<Vec<_>>(),
+            "warnings": warnings,
             "seconds": seconds,
         }));
     } else {
@@ -192,8 +213,4 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         println!("({seconds:.1} s)");
     }
     Ok(0)
-}
-
-fn rel(p: &Path) -> String {
-    p.display().to_string()
 }

@@ -5,9 +5,9 @@
 //! JSON object on stdout; logs and progress go to stderr.
 
 mod baseline;
+mod common;
 mod compare;
 mod demo;
-mod detection;
 mod features;
 mod generate;
 mod report;
@@ -123,4 +123,11 @@ fn init_tracing(verbose: u8) {
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .with_target(false)
         .try_init();
+}
+
+/// Says each of a command's geometry warnings once, on stderr.
+pub(crate) fn say_warnings(warnings: &crate::pipeline::Warnings) {
+    for w in warnings.iter() {
+        tracing::warn!(code = %w.code, "{}", w.message);
+    }
 }

@@ -10,11 +10,9 @@ use crate::io::config::load_gear_file;
 use crate::io::table::{Column, Table};
 use crate::stiffness::{MeshCurve, MeshModel, Quadrature, iso6336};
 
+use super::common::DEFAULT_LINE_LOAD_N_PER_M;
 use super::{CliResult, print_json};
 
-/// Line load used when no torque is given (N per m of face width): 200 N/mm, a moderate load
-/// above the 100 N/mm from which ISO 6336's stiffness values apply.
-pub const DEFAULT_LINE_LOAD_N_PER_M: f64 = 200e3;
 
 /// Arguments of `gearcm stiffness`.
 #[derive(Debug, clap::Args)]

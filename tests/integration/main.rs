@@ -2,6 +2,7 @@
 
 mod baseline_flags;
 mod cli;
+mod cli_layout;
 mod compare;
 mod compare_cli;
 mod dashboards;
@@ -11,11 +12,13 @@ mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod in_memory;
 mod mcap_io;
 mod report;
 mod report_browser;
 mod signal;
 mod simulate;
 mod stiffness;
+mod sweep_faults;
 mod support;
 mod tolerance;

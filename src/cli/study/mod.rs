@@ -1,21 +1,27 @@
-//! `gearcm study shift`: seed 000's profile-shift study beside its Tables 3 and 4 and ISO 6336.
+//! `gearcm study`: seed 000's profile-shift study beside its Tables 3 and 4 and ISO 6336, the
+//! ISO panel, seed 000's Table 2 (DTE) and the detection study.
+
+mod detection;
 
 use std::path::PathBuf;
 
 use serde_json::json;
 
 use crate::geometry::{PairGeometry, nominal_contact_ratio};
-use crate::io::config::load_gear_file;
+use crate::io::config::{LoadedGear, load_gear_file};
+use crate::io::scenario::{
+    DynamicsConfig, IntegratorSettings, OperatingConfig, RunRequest, ScenarioFile, SignalConfig,
+};
+use crate::pipeline::simulate::build_simulator;
 use crate::stiffness::{MeshModel, Quadrature, iso6336};
 
-use super::CliResult;
-use super::print_json;
-use super::stiffness::DEFAULT_LINE_LOAD_N_PER_M;
+use super::common::DEFAULT_LINE_LOAD_N_PER_M;
+use super::{CliResult, print_json};
 
 /// Arguments of `gearcm study`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --out /tmp/detection"
+    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --scale 0.5 --json"
 )]
 pub struct Args {
     /// Which study.
@@ -30,9 +36,10 @@ pub struct Args {
     /// `detection`: the scenario of the as-designed pair.
     #[arg(long, default_value = "datasets/scenarios/seed000-healthy.toml")]
     pub scenario: PathBuf,
-    /// `detection`: folder for the generated logs.
-    #[arg(long, default_value = "gearcm-detection-study")]
-    pub out: PathBuf,
+    /// Ignored: the detection study keeps its runs in memory and writes nothing (accepted so
+    /// that older scripts still run).
+    #[arg(long, hide = true)]
+    pub out: Option<PathBuf>,
     /// `detection`: factor on the number of test logs (1: 100 healthy, 40 deep cracks, ...).
     #[arg(long, default_value_t = 1.0)]
     pub scale: f64,
@@ -174,13 +181,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         Study::Iso => return iso_panel(args, json_out),
         Study::Dynamics => return dynamics_table(args, json_out),
         Study::Detection => {
-            return super::detection::run(
-                &args.scenario,
-                &args.out,
-                args.scale,
-                args.fleet_logs,
-                json_out,
-            );
+            return detection::run(&args.scenario, args.scale, args.fleet_logs, json_out);
         }
         Study::Shift => {}
     }
@@ -358,34 +359,55 @@ const SEED_TABLE_2: [[[f64; 4]; 5]; 4] = [
 ];
 
 /// DTE samples of the seed pair (file `args.gear`) at pinion shift `x1` and damping ratio
-/// `zeta`: 1000 rpm, 3000 N m on the gear, 20 kHz, 0.1..0.3 s (after the start-up transient).
-fn dte_samples(base: &crate::geometry::PairSpec, x1: f64, zeta: f64) -> CliResult<Vec<f64>> {
-    use crate::dynamics::{Simulator, SimulatorConfig, SpurPairModel, SpurPairParams};
-    use crate::signal::{OperatingProfile, SpeedProfile, TorqueProfile};
-    let (pair, _) = PairGeometry::new(base.with_shifts(Some(x1), None))?;
-    let gear_torque_nm = 3000.0;
+/// `zeta`: 1000 rpm, 3000 N m on the gear, no friction, bearings 1e10 N/m and 1e3 N s/m,
+/// 20 kHz, 0.1..0.3 s (after the start-up transient). The run is built by the simulator builder
+/// of `gearcm simulate` ([`build_simulator`]).
+fn dte_samples(gear: &LoadedGear, x1: f64, zeta: f64) -> CliResult<Vec<f64>> {
+    let spec = gear.spec.with_shifts(Some(x1), None);
+    let (z1, z2) = (f64::from(spec.pinion.teeth), f64::from(spec.gear.teeth));
     let fs = 20_000.0;
-    let params = SpurPairParams::from_pair(&pair, 1e10, 1e3, zeta, 0.0);
-    let load_n = gear_torque_nm / pair.gear.base_radius_m;
-    let table = crate::stiffness::MeshTable::new(
-        &MeshModel::new(pair, Quadrature::default()),
-        256,
-        load_n,
-    )?;
-    let drive = OperatingProfile::new(
-        SpeedProfile::Constant { speed_rpm: 1000.0 },
-        TorqueProfile::Constant {
-            torque_nm: gear_torque_nm,
+    let duration_s = 0.3;
+    let scenario = ScenarioFile {
+        label: "study dynamics".into(),
+        gear_file: gear.path.display().to_string(),
+        operating: OperatingConfig {
+            speed_rpm: 1000.0,
+            speed_end_rpm: None,
+            // 3000 N m on the gear: the pinion carries z1/z2 of it.
+            torque_nm: 3000.0 * z1 / z2,
+            fluctuation_nm: 0.0,
+            fluctuation_hz: 0.0,
         },
-    )?;
-    let mut sim = Simulator::new(
-        SpurPairModel::new(params)?,
-        table,
-        drive,
-        SimulatorConfig::new(fs),
-    )?;
+        dynamics: DynamicsConfig {
+            damping_ratio: zeta,
+            friction_coeff: 0.0,
+            bearing_stiffness_n_per_m: 1e10,
+            bearing_damping_n_s_per_m: 1e3,
+            transient_s: 0.1,
+        },
+        signal: SignalConfig {
+            duration_s,
+            sample_rate_hz: fs,
+            noise_m_per_s2: 0.0,
+            seed: 0,
+            sensor: "housing".into(),
+            sensor_angle_deg: 0.0,
+            resonance: Vec::new(),
+        },
+    };
+    let request = RunRequest {
+        source: gear.path.clone(),
+        scenario_text: String::new(),
+        scenario,
+        gear_text: gear.text.clone(),
+        spec,
+        label: "study dynamics".into(),
+        overrides: serde_json::Value::Null,
+        integrator: IntegratorSettings::default(),
+    };
+    let (mut sim, ..) = build_simulator(&request, fs)?;
     let mut out = Vec::with_capacity((0.2 * fs) as usize);
-    for i in 0..(0.3 * fs) as usize {
+    for i in 0..(duration_s * fs) as usize {
         let s = sim.step();
         if i as f64 >= 0.1 * fs {
             out.push(s.dte_m);
@@ -396,7 +418,7 @@ fn dte_samples(base: &crate::geometry::PairSpec, x1: f64, zeta: f64) -> CliResul
 
 fn dynamics_table(args: &Args, json_out: bool) -> CliResult<i32> {
     use crate::features::time_stats;
-    let base = load_gear_file(&args.gear)?.spec;
+    let base = load_gear_file(&args.gear)?;
     let dampings = [0.07, 0.08, 0.09, 0.10];
     let stats = |x: &[f64]| {
         let t = time_stats(x);

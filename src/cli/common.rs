@@ -1,0 +1,150 @@
+//! What several subcommands share: the input flags of the feature stage, their check, the
+//! verdict JSON and progress bars. Subcommand files import this module, never each other.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::bail;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+
+use crate::baseline::{Baseline, GearIdentity};
+use crate::flags::LogVerdict;
+use crate::io::config::load_gear_file;
+use crate::io::csv_log::is_csv_path;
+use crate::pipeline::baseline::gear_identity;
+use crate::pipeline::extract::{ExtractSettings, Extracted};
+
+use super::CliResult;
+
+/// Line load used when no torque is given (N per m of face width): 200 N/mm, a moderate load
+/// above the 100 N/mm from which ISO 6336's stiffness values apply.
+pub const DEFAULT_LINE_LOAD_N_PER_M: f64 = 200e3;
+
+/// How logs are read into features (shared by `features`, `compare` and `report`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct InputArgs {
+    /// Sampling rate of CSV logs (Hz); required for CSV, ignored for MCAP (which stores it).
+    #[arg(long)]
+    pub sample_rate_hz: Option<f64>,
+    /// Gear pair file (TOML) giving the tooth counts. Default: the gear text in an MCAP log's
+    /// `gearcm` metadata, else none.
+    #[arg(long)]
+    pub gear: Option<PathBuf>,
+    /// Window length (s).
+    #[arg(long, default_value_t = 1.0)]
+    pub window_s: f64,
+    /// Constant pinion shaft speed (Hz, revolutions per second); overrides the tacho.
+    #[arg(long)]
+    pub shaft_hz: Option<f64>,
+}
+
+/// The feature-stage settings of the flags, checked against the logs to read.
+pub(crate) fn settings(input: &InputArgs, logs: &[impl AsRef<Path>]) -> CliResult<ExtractSettings> {
+    if !(input.window_s.is_finite() && input.window_s > 0.0) {
+        bail!(
+            "--window-s {}: the window length must be a finite positive number of seconds",
+            input.window_s
+        );
+    }
+    if let Some(fs) = input.sample_rate_hz
+        && !(fs.is_finite() && fs > 0.0)
+    {
+        bail!("--sample-rate-hz {fs}: the sampling rate must be a finite positive number of Hz");
+    }
+    if let Some(f) = input.shaft_hz
+        && !(f.is_finite() && f > 0.0)
+    {
+        bail!("--shaft-hz {f}: the shaft speed must be a finite positive number of Hz");
+    }
+    if input.sample_rate_hz.is_none()
+        && let Some(csv) = logs.iter().find(|p| is_csv_path(p.as_ref()))
+    {
+        bail!(
+            "{}: a CSV log carries no sampling rate: give --sample-rate-hz",
+            csv.as_ref().display()
+        );
+    }
+    let teeth = match &input.gear {
+        Some(path) => {
+            let g = load_gear_file(path)?;
+            Some((g.spec.pinion.teeth, g.spec.gear.teeth))
+        }
+        None => None,
+    };
+    Ok(ExtractSettings {
+        window_s: input.window_s,
+        sample_rate_hz: input.sample_rate_hz,
+        teeth,
+        shaft_hz: input.shaft_hz,
+    })
+}
+
+/// The identity of a gear file.
+pub(crate) fn identity(path: &Path) -> CliResult<GearIdentity> {
+    Ok(gear_identity(&load_gear_file(path)?.spec))
+}
+
+/// Refuses `--gear` of another pair than the baseline's.
+pub(crate) fn check_gear(input: &InputArgs, baseline: &Baseline) -> CliResult<()> {
+    if let (Some(g), Some(b)) = (&input.gear, &baseline.gear) {
+        let id = identity(g)?;
+        if (id.pinion_teeth, id.gear_teeth) != (b.pinion_teeth, b.gear_teeth) {
+            bail!(
+                "--gear {}: {} has {}/{} teeth, the baseline is for {} with {}/{}: build a baseline of this pair",
+                g.display(),
+                id.name,
+                id.pinion_teeth,
+                id.gear_teeth,
+                b.name,
+                b.pinion_teeth,
+                b.gear_teeth
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Says on stderr what the feature stage skipped and the discontinuities it met.
+pub(crate) fn say_extracted(extracted: &Extracted) {
+    for d in &extracted.discontinuities {
+        eprintln!("warning: {d}");
+    }
+    for (file, e) in &extracted.failed {
+        eprintln!("warning: skipped {file}: {e}");
+    }
+}
+
+/// A progress bar of `len` units (hidden when `quiet`).
+pub(crate) fn progress_bar(len: usize, template: &str, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len as u64);
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The JSON of one log's verdict.
+pub(crate) fn verdict_json(v: &LogVerdict) -> serde_json::Value {
+    json!({
+        "file": v.file,
+        "status": v.status.name(),
+        "score": v.score,
+        "analysed": v.analysed,
+        "diagnosis": v.diagnosis.text,
+        "finding": v.diagnosis.finding.name(),
+        "gear": v.diagnosis.gear,
+        "evidence": v.diagnosis.evidence,
+        "channels": v.channels.iter().map(|c| json!({
+            "channel": c.channel,
+            "status": c.status.name(),
+            "score": c.score,
+            "analysed": c.analysed,
+            "windows": c.windows.len(),
+            "finding": c.diagnosis.finding.name(),
+            "notes": c.notes,
+        })).collect::<Vec<_>>(),
+    })
+}

@@ -1,0 +1,150 @@
+//! logs or features + baseline -> verdicts: raw logs go through the feature stage, feature
+//! tables are used as they are, and every input that cannot be judged becomes an unanalysed
+//! verdict (`alert`, never `ok`) with its reason.
+
+use std::path::{Path, PathBuf};
+
+use crate::baseline::{Baseline, FeatureSet};
+use crate::features::FEATURE_SCHEMA_VERSION;
+use crate::flags::{CompareOptions, LogVerdict, compare, unanalysed_log};
+use crate::io::feature_table::{is_feature_csv, read_feature_table};
+
+use super::Progress;
+use super::extract::{ChannelPlot, ExtractSettings, Extracted, extract_files};
+
+/// What a comparison gave.
+#[derive(Debug, Clone)]
+pub struct Compared {
+    /// One verdict per input log, judged ones first.
+    pub verdicts: Vec<LogVerdict>,
+    /// The options used.
+    pub options: CompareOptions,
+    /// The last window of each raw-log channel (none for feature tables).
+    pub plots: Vec<ChannelPlot>,
+    /// Inputs that could not be read, one line each (also unanalysed verdicts).
+    pub notes: Vec<String>,
+}
+
+/// Whether `path` is a feature table (`.parquet`, or a `.csv` whose header has file, channel
+/// and window_start_s) rather than a log.
+pub fn is_table(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    ext == "parquet" || (ext == "csv" && is_feature_csv(path))
+}
+
+/// The extracted features that can be judged against `baseline`, and the logs that cannot
+/// (name and reason): a log of another gear pair (by its tooth counts), a log that failed, a
+/// log with no full window.
+pub fn judgeable(extracted: Extracted, baseline: &Baseline) -> (FeatureSet, Vec<(String, String)>) {
+    let Extracted {
+        mut rows,
+        files,
+        failed: f,
+        ..
+    } = extracted;
+    let mut failed = Vec::new();
+    // A log of another gear pair (by its metadata) is not judged against this baseline.
+    if let Some(b) = &baseline.gear {
+        for summary in &files {
+            let teeth = (
+                summary["pinion_teeth"].as_u64(),
+                summary["gear_teeth"].as_u64(),
+            );
+            if let (Some(zp), Some(zg)) = teeth
+                && summary["rows"].as_u64() != Some(0)
+                && (zp, zg) != (u64::from(b.pinion_teeth), u64::from(b.gear_teeth))
+                && let Some(name) = summary["file"].as_str()
+            {
+                failed.push((
+                    name.to_string(),
+                    format!(
+                        "the log's gear pair has {zp}/{zg} teeth, the baseline's ({}) {}/{}",
+                        b.name, b.pinion_teeth, b.gear_teeth
+                    ),
+                ));
+                rows.retain(|r| r.file != name);
+            }
+        }
+    }
+    failed.extend(f);
+    for s in &files {
+        if s["rows"].as_u64() == Some(0)
+            && let Some(name) = s["file"].as_str()
+        {
+            failed.push((
+                name.to_string(),
+                "the log gave no full feature window (too short for --window-s?)".into(),
+            ));
+        }
+    }
+    (FeatureSet::from_rows(&rows), failed)
+}
+
+/// The verdicts of `set` against `baseline`, then one unanalysed verdict per failed input.
+pub fn verdicts(
+    set: &FeatureSet,
+    failed: Vec<(String, String)>,
+    baseline: &Baseline,
+    options: &CompareOptions,
+) -> Vec<LogVerdict> {
+    let mut verdicts = if set.records.is_empty() {
+        Vec::new()
+    } else {
+        compare(set, baseline, options)
+    };
+    for (file, reason) in failed {
+        verdicts.push(unanalysed_log(&file, &reason));
+    }
+    verdicts
+}
+
+/// Reads `inputs` (raw logs through the feature stage with `settings`, tables as they are)
+/// and compares them with `baseline`.
+pub fn compare_inputs(
+    inputs: &[PathBuf],
+    settings: &ExtractSettings,
+    baseline: &Baseline,
+    options: CompareOptions,
+    progress: &Progress,
+) -> Compared {
+    let (tables, logs): (Vec<&PathBuf>, Vec<&PathBuf>) = inputs.iter().partition(|p| is_table(p));
+    let mut set = FeatureSet::default();
+    let mut failed: Vec<(String, String)> = Vec::new();
+    let mut notes = Vec::new();
+    for t in &tables {
+        match read_feature_table(t, FEATURE_SCHEMA_VERSION) {
+            Ok(s) => set.merge(s),
+            Err(e) => {
+                notes.push(e.to_string());
+                failed.push((t.display().to_string(), e.to_string()));
+            }
+        }
+    }
+    let mut plots = Vec::new();
+    if !logs.is_empty() {
+        let extracted = extract_files(&logs, settings, progress);
+        plots = extracted.plots.clone();
+        notes.extend(extracted.discontinuities.iter().cloned());
+        notes.extend(
+            extracted
+                .failed
+                .iter()
+                .map(|(file, e)| format!("skipped {file}: {e}")),
+        );
+        let (from_logs, not_judged) = judgeable(extracted, baseline);
+        failed.extend(not_judged);
+        if !from_logs.records.is_empty() {
+            set.merge(from_logs);
+        }
+    }
+    Compared {
+        verdicts: verdicts(&set, failed, baseline, &options),
+        options,
+        plots,
+        notes,
+    }
+}

@@ -1,0 +1,261 @@
+//! The detection study: how well the baseline, flags and diagnosis find and tell apart faults
+//! and modification deviations on generated runs the baseline never saw. Every run is
+//! simulated and extracted in memory (no log is written).
+//!
+//! A healthy fleet (the as-designed pair at operating points around 1500 rpm and 500 N·m,
+//! sensor noise 0.02 to 0.08 m/s²) gives a data-driven baseline. Test runs are drawn with
+//! other seeds, operating points and noise levels in the same ranges: healthy runs; root cracks
+//! of half the crack range of the pinion tooth or deeper (the range is the deepest crack at 45
+//! degrees that stays on its side of the tooth centreline,
+//! [`crate::geometry::ToothProfile::crack_depth_limit_m`]) and shallower ones; spalls; broken
+//! teeth; pinion shifts and tip reliefs the design does not have.
+
+use crate::baseline::{Baseline, BaselineKind, BaselineOptions, BuildError, FeatureSet};
+use crate::flags::{CompareOptions, LogVerdict};
+use crate::geometry::{GeometryError, PairGeometry, rad_from_deg};
+use crate::io::scenario::LoadedScenario;
+use crate::io::sweep::{RandomConfig, SweepError, SweepFile};
+
+use super::baseline::{SimulateOrExtract, simulate_features};
+use super::compare::{judgeable, verdicts};
+use super::extract::{ExtractSettings, Extracted};
+use super::generate::run_points;
+use super::warnings::Warnings;
+use super::{Progress, one_line};
+
+/// Duration of every run of the study (s).
+pub const STUDY_DURATION_S: f64 = 4.0;
+
+/// Feature window of the study (s).
+pub const STUDY_WINDOW_S: f64 = 1.0;
+
+/// Why the study cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum DetectionError {
+    /// The pair of the scenario.
+    #[error("{path}: the gear pair")]
+    Pair {
+        /// The scenario.
+        path: String,
+        /// Why.
+        #[source]
+        source: GeometryError,
+    },
+    /// A set's sweep.
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
+    /// A fleet run's features.
+    #[error("{file}: {reason}")]
+    Fleet {
+        /// The run.
+        file: String,
+        /// Why.
+        reason: String,
+    },
+    /// The baseline.
+    #[error(transparent)]
+    Baseline(#[from] BuildError),
+}
+
+/// One set of runs of the study: its true class, name and random draws.
+struct Set {
+    class: &'static str,
+    name: &'static str,
+    seed: u64,
+    relief_length_mm: Option<f64>,
+    random: RandomConfig,
+}
+
+/// What the study gave: the crack range, the baseline and each test run's verdict with its
+/// true class.
+#[derive(Debug, Clone)]
+pub struct DetectionStudy {
+    /// Deepest crack at 45 degrees on the pinion tooth (mm).
+    pub crack_range_mm: f64,
+    /// Runs in the baseline's fleet.
+    pub fleet_logs: usize,
+    /// The baseline.
+    pub baseline: Baseline,
+    /// Each test run: its class and verdict.
+    pub verdicts: Vec<(&'static str, LogVerdict)>,
+    /// Runs that could not be simulated (one line each; they are left out).
+    pub skipped: Vec<String>,
+    /// The geometry's warnings, each once.
+    pub warnings: Warnings,
+}
+
+/// `x` as the study's sweeps give it: to the micrometre (three decimals of a millimetre).
+fn to_um(x: f64) -> f64 {
+    format!("{x:.3}").parse().unwrap_or(x)
+}
+
+/// Runs the study on `loaded`'s pair with a fleet of `fleet_logs` healthy runs; `scale`
+/// multiplies the number of test runs (1: 100 healthy, 40 deep cracks, ...).
+pub fn detection_study(
+    loaded: &LoadedScenario,
+    scale: f64,
+    fleet_logs: u32,
+    progress: &Progress,
+) -> Result<DetectionStudy, DetectionError> {
+    let at = loaded.path.display().to_string();
+    let (pair, _) =
+        PairGeometry::new(loaded.gear.spec.clone()).map_err(|source| DetectionError::Pair {
+            path: at.clone(),
+            source,
+        })?;
+    let limit_mm = pair.pinion.profile.crack_depth_limit_m(rad_from_deg(45.0)) * 1e3;
+    let half = to_um(0.5 * limit_mm);
+    let n = |k: f64| ((k * scale).round() as u32).max(1);
+    let operating = |draws: u32| RandomConfig {
+        draws,
+        speed_rpm: Some([1440.0, 1560.0]),
+        torque_nm: Some([400.0, 600.0]),
+        noise_m_per_s2: Some([0.02, 0.08]),
+        ..RandomConfig::default()
+    };
+    let kinds = |k: &str| Some(vec![k.to_string()]);
+    let set = |class, name, seed, random| Set {
+        class,
+        name,
+        seed,
+        relief_length_mm: None,
+        random,
+    };
+    let fleet = set("fleet", "fleet", 10_000, operating(fleet_logs));
+    let sets = vec![
+        set("healthy", "healthy", 20_000, operating(n(100.0))),
+        set(
+            "crack >= half range",
+            "crack-deep",
+            30_000,
+            RandomConfig {
+                fault_kind: kinds("root_crack"),
+                crack_depth_mm: Some([half, to_um(0.95 * limit_mm)]),
+                ..operating(n(40.0))
+            },
+        ),
+        set(
+            "crack < half range",
+            "crack-shallow",
+            40_000,
+            RandomConfig {
+                fault_kind: kinds("root_crack"),
+                crack_depth_mm: Some([to_um(0.1 * limit_mm), half]),
+                ..operating(n(20.0))
+            },
+        ),
+        set(
+            "spall",
+            "spall",
+            50_000,
+            RandomConfig {
+                fault_kind: kinds("spall"),
+                spall_width_mm: Some([10.0, 40.0]),
+                spall_length_mm: Some([1.0, 3.0]),
+                ..operating(n(20.0))
+            },
+        ),
+        set(
+            "broken tooth",
+            "broken",
+            60_000,
+            RandomConfig {
+                fault_kind: kinds("broken_tooth"),
+                lost_height_mm: Some([1.0, 5.0]),
+                ..operating(n(10.0))
+            },
+        ),
+        set(
+            "modification",
+            "shift",
+            70_000,
+            RandomConfig {
+                pinion_shift: Some([0.15, 0.5]),
+                ..operating(n(10.0))
+            },
+        ),
+        Set {
+            relief_length_mm: Some(4.0),
+            ..set(
+                "modification",
+                "relief",
+                80_000,
+                RandomConfig {
+                    relief_amount_um: Some([10.0, 30.0]),
+                    ..operating(n(10.0))
+                },
+            )
+        },
+    ];
+    let settings = ExtractSettings::windows_of(STUDY_WINDOW_S);
+    let mut warnings = Warnings::default();
+    let mut skipped = Vec::new();
+    let mut run_set = |s: &Set| -> Result<Extracted, DetectionError> {
+        let file = SweepFile {
+            name: format!("detection-{}", s.name),
+            base: at.clone(),
+            seed: s.seed,
+            duration_s: Some(STUDY_DURATION_S),
+            relief_length_mm: s.relief_length_mm,
+            relief_order: None,
+            grid: Default::default(),
+            random: Some(s.random.clone()),
+        };
+        let plan = file.into_plan(&loaded.path, loaded.clone())?;
+        let names: Vec<String> = (0..plan.points.len())
+            .map(|i| format!("{}/log-{i:04}", s.name))
+            .collect();
+        let (results, _) = run_points(&plan, progress, |i, request| {
+            Ok(simulate_features(request.clone(), &names[i], &settings))
+        });
+        let mut kept = Vec::new();
+        let mut outcomes = Vec::new();
+        for (name, r) in names.iter().zip(results) {
+            match r {
+                Ok(Ok((features, outcome))) => {
+                    warnings.add(&loaded.gear.spec.name, &outcome.warnings);
+                    kept.push(name.clone());
+                    outcomes.push(Ok(features));
+                }
+                Ok(Err(SimulateOrExtract::Extract(e))) => {
+                    kept.push(name.clone());
+                    outcomes.push(Err(e));
+                }
+                Ok(Err(e)) => skipped.push(format!("{name}: {}", one_line(&e))),
+                Err(e) => skipped.push(format!("{name}: {e}")),
+            }
+        }
+        Ok(Extracted::gather(&kept, outcomes))
+    };
+    let fleet_runs = run_set(&fleet)?;
+    if let Some((file, reason)) = fleet_runs.failed.first() {
+        return Err(DetectionError::Fleet {
+            file: file.clone(),
+            reason: reason.clone(),
+        });
+    }
+    let fleet_count = fleet_runs.files.len();
+    let baseline = Baseline::build(
+        &FeatureSet::from_rows(&fleet_runs.rows),
+        BaselineKind::DataDriven,
+        BaselineOptions::default(),
+        None,
+        vec!["detection study fleet".into()],
+    )?;
+    let options = CompareOptions::default();
+    let mut all = Vec::new();
+    for s in &sets {
+        let (set, failed) = judgeable(run_set(s)?, &baseline);
+        for v in verdicts(&set, failed, &baseline, &options) {
+            all.push((s.class, v));
+        }
+    }
+    Ok(DetectionStudy {
+        crack_range_mm: limit_mm,
+        fleet_logs: fleet_count,
+        baseline,
+        verdicts: all,
+        skipped,
+        warnings,
+    })
+}

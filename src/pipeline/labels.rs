@@ -1,0 +1,152 @@
+//! `labels.parquet` of a generated data set: one row per sweep point, with what was varied,
+//! the fault, the status and the run's DTE statistics.
+
+use crate::geometry::Member;
+use crate::io::scenario::RunRequest;
+use crate::io::sweep::SweepPoint;
+use crate::io::table::{Column, Table};
+
+use super::generate::PointResult;
+use super::simulate::RunOutcome;
+
+/// The labels table of a sweep: `points`, what each gave and the run each asked for (`None`
+/// where the point could not make a run).
+pub fn labels_table(
+    points: &[SweepPoint],
+    results: &[PointResult],
+    requests: &[Option<RunRequest>],
+) -> Table {
+    let f64s = |f: &dyn Fn(usize) -> Option<f64>| {
+        Column::F64(
+            (0..points.len())
+                .map(|i| f(i).unwrap_or(f64::NAN))
+                .collect(),
+        )
+    };
+    let input = |i: usize| requests[i].as_ref();
+    let fault = |i: usize| points[i].added_fault();
+    let mut t = Table::default();
+    t.push(
+        "file",
+        Column::Str(results.iter().map(|r| r.file.clone()).collect()),
+    );
+    t.push(
+        "label",
+        Column::Str(results.iter().map(|r| r.label.clone()).collect()),
+    );
+    t.push(
+        "seed",
+        Column::U64(results.iter().map(|r| r.seed).collect()),
+    );
+    t.push(
+        "status",
+        Column::Str(
+            results
+                .iter()
+                .map(|r| if r.outcome.is_ok() { "ok" } else { "failed" }.to_string())
+                .collect(),
+        ),
+    );
+    t.push(
+        "error",
+        Column::Str(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().err().cloned().unwrap_or_default())
+                .collect(),
+        ),
+    );
+    t.push(
+        "pinion_shift",
+        f64s(&|i| input(i).map(|x| x.spec.pinion.shift_coeff)),
+    );
+    t.push(
+        "gear_shift",
+        f64s(&|i| input(i).map(|x| x.spec.gear.shift_coeff)),
+    );
+    t.push(
+        "relief_amount_um",
+        f64s(&|i| input(i).map(|x| x.spec.pinion.tip_relief.map_or(0.0, |r| r.amount_m * 1e6))),
+    );
+    t.push(
+        "speed_rpm",
+        f64s(&|i| input(i).map(|x| x.scenario.operating.speed_rpm)),
+    );
+    t.push(
+        "torque_nm",
+        f64s(&|i| input(i).map(|x| x.scenario.operating.torque_nm)),
+    );
+    t.push(
+        "noise_m_per_s2",
+        f64s(&|i| input(i).map(|x| x.scenario.signal.noise_m_per_s2)),
+    );
+    t.push(
+        "damping_ratio",
+        f64s(&|i| input(i).map(|x| x.scenario.dynamics.damping_ratio)),
+    );
+    t.push(
+        "duration_s",
+        f64s(&|i| input(i).map(|x| x.scenario.signal.duration_s)),
+    );
+    t.push(
+        "fault_kind",
+        Column::Str(
+            (0..points.len())
+                .map(|i| fault(i).map_or("none".to_string(), |f| f.kind.clone()))
+                .collect(),
+        ),
+    );
+    t.push(
+        "fault_member",
+        Column::Str(
+            (0..points.len())
+                .map(|i| {
+                    fault(i).map_or(String::new(), |f| match f.member {
+                        Some(Member::Pinion) => "pinion".to_string(),
+                        Some(Member::Gear) => "gear".to_string(),
+                        None => String::new(),
+                    })
+                })
+                .collect(),
+        ),
+    );
+    t.push(
+        "fault_tooth",
+        Column::I64(
+            (0..points.len())
+                .map(|i| fault(i).and_then(|f| f.tooth).map_or(-1, i64::from))
+                .collect(),
+        ),
+    );
+    t.push(
+        "crack_depth_mm",
+        f64s(&|i| fault(i).and_then(|f| f.depth_mm)),
+    );
+    t.push(
+        "spall_width_mm",
+        f64s(&|i| fault(i).and_then(|f| f.width_mm)),
+    );
+    t.push(
+        "spall_length_mm",
+        f64s(&|i| fault(i).and_then(|f| f.length_mm)),
+    );
+    t.push(
+        "lost_height_mm",
+        f64s(&|i| fault(i).and_then(|f| f.lost_height_mm)),
+    );
+    let stat = |g: fn(&RunOutcome) -> f64| {
+        Column::F64(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().map_or(f64::NAN, g))
+                .collect(),
+        )
+    };
+    t.push("sample_rate_hz", stat(|o| o.sample_rate_hz));
+    t.push("mesh_frequency_hz", stat(|o| o.mesh_frequency_hz));
+    t.push("dte_mean_m", stat(|o| o.stats.dte_mean_m));
+    t.push("dte_std_m", stat(|o| o.stats.dte_std_m));
+    t.push("dte_rms_m", stat(|o| o.stats.dte_rms_m));
+    t
+}
+

@@ -1,0 +1,361 @@
+//! scenario -> plan -> simulate: one dynamic run of a [`RunPlan`], streamed to an MCAP log or
+//! recorded in memory.
+//!
+//! The chain: gear pair -> [`PairGeometry`] -> [`MeshModel`] -> [`MeshTable`] (stiffness, static
+//! TE and contacts over the repetition period at the run's load) -> [`SpurPairModel`] and
+//! [`Simulator`] driven by an [`OperatingProfile`] -> [`SignalGenerator`], one block of
+//! [`BLOCK_LEN`] samples at a time, so memory does not grow with the duration of a logged run.
+//! Everything is built and checked by [`Simulation::new`] before anything is written.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use crate::dynamics::{
+    DteStatistics, MeshExcitation, Simulator, SimulatorConfig, SpurPairModel, SpurPairParams,
+};
+use crate::geometry::{PairGeometry, Warning};
+use crate::io::mcap::{
+    self as log, DEFAULT_BLOCK_LEN, LogMetadata, LogWriter, LogWriterOptions, McapError,
+};
+use crate::io::scenario::{RunPlan, RunRequest};
+use crate::signal::{
+    Block, ForceMix, OperatingProfile, SensorNoise, SignalGenerator, SpeedProfile, StructuralMode,
+    Tachometer, TorqueProfile, TransferPath,
+};
+use crate::stiffness::{MeshModel, MeshTable, Quadrature};
+
+use super::recording::Recording;
+use super::tacho::tacho_train;
+
+/// Samples generated and handed on at a time.
+pub const BLOCK_LEN: usize = DEFAULT_BLOCK_LEN;
+
+/// Positions per mesh period of the stiffness table.
+pub const TABLE_POSITIONS_PER_PERIOD: usize = 200;
+
+/// Unit of the vibration channel.
+pub const ACCEL_UNIT: &str = "m/s^2";
+
+/// Unit of the tachometer channel.
+pub const TACHO_UNIT: &str = "V";
+
+type BoxedError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Why a run cannot be built or written.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// A stage refused a value of the run; `section` is the scenario key or table (`[dynamics]`,
+    /// `signal.resonance`, `gear_file = "..."`).
+    #[error("{path}: {section}")]
+    Stage {
+        /// The file the run came from.
+        path: PathBuf,
+        /// The key or table of that file.
+        section: String,
+        /// The stage's error, naming the value.
+        #[source]
+        source: BoxedError,
+    },
+    /// The log cannot be written.
+    #[error("writing {path}")]
+    Write {
+        /// The log.
+        path: PathBuf,
+        /// What went wrong.
+        #[source]
+        source: McapError,
+    },
+    /// A sample is not finite as `f32` (the dynamics diverged).
+    #[error("{path}: {topic}: sample {index} is {value}, not a finite f32")]
+    NonFinite {
+        /// The file the run came from.
+        path: PathBuf,
+        /// The channel.
+        topic: String,
+        /// Sample index.
+        index: u64,
+        /// The value.
+        value: f64,
+    },
+    /// The run is over before the start-up transient.
+    #[error("{path}: no DTE sample after the start-up transient")]
+    NoDte {
+        /// The file the run came from.
+        path: PathBuf,
+    },
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    /// Samples per channel.
+    pub samples: u64,
+    /// Sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// Mesh frequency at the start speed (Hz).
+    pub mesh_frequency_hz: f64,
+    /// Mesh frequency at the end of the run (Hz).
+    pub mesh_frequency_end_hz: f64,
+    /// DTE statistics after the transient.
+    pub stats: DteStatistics,
+    /// Newmark sub-steps per sample.
+    pub substeps: u32,
+    /// Mean mesh stiffness of the table (N/m).
+    pub mean_stiffness_n_per_m: f64,
+    /// What the geometry said about the pair (each run says them; callers report them once).
+    pub warnings: Vec<Warning>,
+}
+
+type Generator = SignalGenerator<MeshTable, OperatingProfile>;
+
+/// A built run, ready to stream.
+pub struct Simulation {
+    plan: RunPlan,
+    generator: Generator,
+    substeps: u32,
+    mean_stiffness_n_per_m: f64,
+    warnings: Vec<Warning>,
+}
+
+/// The error of a stage, with the file and section.
+fn stage<E: std::error::Error + Send + Sync + 'static>(
+    request: &RunRequest,
+    section: impl Into<String>,
+) -> impl FnOnce(E) -> SimulateError {
+    let path = request.source.clone();
+    let section = section.into();
+    move |e| SimulateError::Stage {
+        path,
+        section,
+        source: Box::new(e),
+    }
+}
+
+/// The simulator of a run: geometry, mesh table at the run's load, 6-DOF model and drive.
+/// `simulate`, generated sweeps, model-based baselines and `gearcm study dynamics` all build
+/// their runs here. Returns the simulator, the table's mean stiffness (N/m) and the geometry's
+/// warnings.
+pub fn build_simulator(
+    request: &RunRequest,
+    sample_rate_hz: f64,
+) -> Result<(Simulator<MeshTable, OperatingProfile>, f64, Vec<Warning>), SimulateError> {
+    let f = &request.scenario;
+    let (op, dy) = (&f.operating, &f.dynamics);
+    let (pair, warnings) = PairGeometry::new(request.spec.clone())
+        .map_err(stage(request, format!("gear_file = \"{}\"", f.gear_file)))?;
+    let r_bp = pair.pinion.base_radius_m;
+    let r_bg = pair.gear.base_radius_m;
+    let params = SpurPairParams::from_pair(
+        &pair,
+        dy.bearing_stiffness_n_per_m,
+        dy.bearing_damping_n_s_per_m,
+        dy.damping_ratio,
+        dy.friction_coeff,
+    );
+    let model = SpurPairModel::new(params).map_err(stage(request, "[dynamics]"))?;
+
+    // The gear carries the pinion torque times r_bg / r_bp (= z2 / z1).
+    let ratio = r_bg / r_bp;
+    let speed = match op.speed_end_rpm {
+        None => SpeedProfile::Constant {
+            speed_rpm: op.speed_rpm,
+        },
+        Some(end) => SpeedProfile::Ramp {
+            start_rpm: op.speed_rpm,
+            end_rpm: end,
+            duration_s: f.signal.duration_s,
+        },
+    };
+    let torque = if op.fluctuation_nm == 0.0 {
+        TorqueProfile::Constant {
+            torque_nm: op.torque_nm * ratio,
+        }
+    } else {
+        TorqueProfile::Fluctuating {
+            mean_nm: op.torque_nm * ratio,
+            amplitude_nm: op.fluctuation_nm * ratio,
+            frequency_hz: op.fluctuation_hz,
+        }
+    };
+    let profile = OperatingProfile::new(speed, torque).map_err(stage(request, "[operating]"))?;
+
+    let mesh = MeshModel::new(pair, Quadrature::default());
+    let load_n = mesh.load_from_torque(op.torque_nm);
+    let table = MeshTable::new(&mesh, TABLE_POSITIONS_PER_PERIOD, load_n)
+        .map_err(stage(request, "mesh stiffness table"))?;
+    let mean_stiffness_n_per_m = MeshExcitation::mean_stiffness_n_per_m(&table);
+
+    let mut config = SimulatorConfig::new(sample_rate_hz);
+    config.substeps_override = request.integrator.substeps;
+    if let Some(beta) = request.integrator.newmark_beta {
+        config.newmark_beta = beta;
+    }
+    config.average_table_over_step = !request.integrator.point_sampled_table;
+    let simulator =
+        Simulator::new(model, table, profile, config).map_err(stage(request, "[dynamics]"))?;
+    Ok((simulator, mean_stiffness_n_per_m, warnings))
+}
+
+impl Simulation {
+    /// Builds and checks everything of a run; nothing is written.
+    pub fn new(plan: &RunPlan) -> Result<Self, SimulateError> {
+        let request = plan.request();
+        let sig = &request.scenario.signal;
+        let fs = sig.sample_rate_hz;
+        let (simulator, mean_stiffness_n_per_m, warnings) = build_simulator(request, fs)?;
+        let substeps = simulator.substeps();
+        let modes: Vec<StructuralMode> = sig
+            .resonance
+            .iter()
+            .map(|r| StructuralMode {
+                frequency_hz: r.frequency_hz,
+                damping_ratio: r.damping_ratio,
+                modal_mass_kg: r.modal_mass_kg,
+            })
+            .collect();
+        let path = TransferPath::new(&modes, fs).map_err(stage(request, "signal.resonance"))?;
+        let noise = SensorNoise::new(sig.noise_m_per_s2, sig.seed)
+            .map_err(stage(request, "signal.noise_m_per_s2"))?;
+        let mix = ForceMix::pinion_bearing(sig.sensor_angle_deg.to_radians());
+        let generator = SignalGenerator::new(
+            simulator,
+            mix,
+            path,
+            noise,
+            Tachometer::new(0.0),
+            request.scenario.dynamics.transient_s,
+        )
+        .map_err(stage(request, "[signal]"))?;
+        Ok(Self {
+            plan: plan.clone(),
+            generator,
+            substeps,
+            mean_stiffness_n_per_m,
+            warnings,
+        })
+    }
+
+    /// The metadata of the run's log: label, seed, gear text, scenario text and the resolved
+    /// scenario with its overrides (`config`).
+    pub fn metadata(&self) -> LogMetadata {
+        let r = self.plan.request();
+        let config = serde_json::json!({ "scenario": r.scenario, "overrides": r.overrides });
+        LogMetadata::new(&r.label, r.scenario.signal.seed, r.gear_text.clone())
+            .with("scenario", r.scenario_text.clone())
+            .with("config", config.to_string())
+    }
+
+    /// Runs to the end, handing each block and its tachometer pulse train to `sink`.
+    fn run<E>(
+        mut self,
+        mut sink: impl FnMut(&Block, &[f64]) -> Result<(), E>,
+    ) -> Result<RunOutcome, E>
+    where
+        E: From<SimulateError>,
+    {
+        let samples = self.plan.samples();
+        let mut block = Block::default();
+        let mut train = Vec::with_capacity(BLOCK_LEN);
+        let mut done = 0u64;
+        while done < samples {
+            let len = (samples - done).min(BLOCK_LEN as u64) as usize;
+            self.generator.next_block(&mut block, len);
+            tacho_train(&block.pinion_angle_rad, &mut train);
+            sink(&block, &train)?;
+            done += len as u64;
+        }
+        let stats = self
+            .generator
+            .dte_statistics()
+            .ok_or_else(|| SimulateError::NoDte {
+                path: self.plan.request().source.clone(),
+            })?;
+        Ok(RunOutcome {
+            samples,
+            sample_rate_hz: self.plan.request().scenario.signal.sample_rate_hz,
+            mesh_frequency_hz: self.plan.mesh_frequency_hz(),
+            mesh_frequency_end_hz: self.plan.mesh_frequency_end_hz(),
+            stats,
+            substeps: self.substeps,
+            mean_stiffness_n_per_m: self.mean_stiffness_n_per_m,
+            warnings: self.warnings,
+        })
+    }
+
+    /// Runs and writes the log to `out` (atomically: nothing under `out` if it fails): the
+    /// vibration channel, `/tacho`, `/dte` and `/mesh_force`, and the DTE statistics record.
+    pub fn write_log(self, out: &Path) -> Result<RunOutcome, SimulateError> {
+        let r = self.plan.request();
+        let fs = r.scenario.signal.sample_rate_hz;
+        let topic = log::vibration_topic(&r.scenario.signal.sensor);
+        let write = |source| SimulateError::Write {
+            path: out.to_path_buf(),
+            source,
+        };
+        let mut writer =
+            LogWriter::create(out, &self.metadata(), LogWriterOptions::default()).map_err(write)?;
+        let accel = writer.add_channel(&topic, ACCEL_UNIT, fs).map_err(write)?;
+        let tacho = writer
+            .add_channel(log::TOPIC_TACHO, TACHO_UNIT, fs)
+            .map_err(write)?;
+        let dte = writer.add_channel(log::TOPIC_DTE, "m", fs).map_err(write)?;
+        let force = writer
+            .add_channel(log::TOPIC_MESH_FORCE, "N", fs)
+            .map_err(write)?;
+        let outcome = self.run(|block, train| {
+            writer
+                .write_samples(accel, &block.accel_m_per_s2)
+                .map_err(write)?;
+            writer.write_samples(tacho, train).map_err(write)?;
+            writer.write_samples(dte, &block.dte_m).map_err(write)?;
+            writer
+                .write_samples(force, &block.mesh_force_n)
+                .map_err(write)
+        })?;
+        let s = &outcome.stats;
+        let record = BTreeMap::from([
+            ("dte_mean_m".to_string(), s.dte_mean_m.to_string()),
+            ("dte_std_m".to_string(), s.dte_std_m.to_string()),
+            ("dte_rms_m".to_string(), s.dte_rms_m.to_string()),
+            ("dte_sra_m".to_string(), s.dte_sra_m.to_string()),
+            ("dte_ppv_m".to_string(), s.dte_ppv_m.to_string()),
+            ("dte_kurtosis".to_string(), s.dte_kurtosis.to_string()),
+            ("samples".to_string(), s.samples.to_string()),
+        ]);
+        writer
+            .add_metadata("dte_statistics", record)
+            .map_err(write)?;
+        writer.finish().map_err(write)?;
+        Ok(outcome)
+    }
+
+    /// Runs and keeps, in memory, what the feature stage reads of a log: the vibration
+    /// channel and `/tacho` as the log would store them (`f32`), with the log's metadata.
+    /// `name` is the log's name in feature tables.
+    pub fn record(self, name: &str) -> Result<(Recording, RunOutcome), SimulateError> {
+        let r = self.plan.request();
+        let fs = r.scenario.signal.sample_rate_hz;
+        let source = r.source.clone();
+        let mut recording = Recording::new(name, self.metadata());
+        let accel = recording.add_channel(
+            &log::vibration_topic(&r.scenario.signal.sensor),
+            ACCEL_UNIT,
+            fs,
+        );
+        let tacho = recording.add_channel(log::TOPIC_TACHO, TACHO_UNIT, fs);
+        let outcome = self.run(|block, train| {
+            for (channel, samples) in [(accel, &block.accel_m_per_s2[..]), (tacho, train)] {
+                recording.push(channel, samples).map_err(|(index, value)| {
+                    SimulateError::NonFinite {
+                        path: source.clone(),
+                        topic: recording.channels()[channel].topic.clone(),
+                        index,
+                        value,
+                    }
+                })?;
+            }
+            Ok::<(), SimulateError>(())
+        })?;
+        Ok((recording, outcome))
+    }
+}

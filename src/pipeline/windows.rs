@@ -1,0 +1,185 @@
+//! logs -> windows: the samples of one channel cut into windows of `window_s` seconds, each
+//! full window handed to the channel's [`Extractor`] as it fills, so memory holds one window
+//! per channel whatever the length of the log.
+//!
+//! A window left shorter at the end of a channel, or before a gap in its sample indices, is
+//! dropped and counted; samples that overlap ones already seen are skipped.
+
+use crate::features::{
+    Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState,
+};
+
+use super::extract::{ChannelPlot, ExtractError};
+
+/// Fewest samples a window may hold: below this the Welch spectrum has too few bins to be of use.
+pub const MIN_WINDOW_SAMPLES: usize = 64;
+
+/// The windows of one channel being cut and extracted.
+pub struct ChannelWindows {
+    /// The channel's name (topic or CSV column).
+    pub channel: String,
+    /// Unit of its samples.
+    pub unit: String,
+    /// Its sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// Samples per window.
+    pub window_len: usize,
+    /// Samples of the window being filled.
+    buf: Vec<f64>,
+    /// Channel sample index of `buf[0]`.
+    start_index: u64,
+    /// Channel sample index the next sample will have.
+    next_index: u64,
+    extractor: Extractor,
+    run: RunState,
+    /// The rows of the full windows so far.
+    pub rows: Vec<FeatureRow>,
+    /// Time of sample 0 (ns since the Unix epoch), where the log gives it.
+    pub start_time_ns: Option<u64>,
+    /// Pinion torque of the run (N m), where the log gives it.
+    pub load_nm: Option<f64>,
+    /// The log's label.
+    pub label: String,
+    /// Windows dropped (short, before a gap or at the end).
+    pub dropped_windows: u64,
+    /// Samples in those windows.
+    pub dropped_samples: u64,
+    /// Samples that were not finite.
+    pub nonfinite_samples: u64,
+}
+
+impl ChannelWindows {
+    /// Windows of `window_s` seconds of a channel of `file`.
+    pub fn new(
+        file: &str,
+        channel: &str,
+        unit: &str,
+        sample_rate_hz: f64,
+        window_s: f64,
+    ) -> Result<Self, ExtractError> {
+        let window_len = (window_s * sample_rate_hz).round() as usize;
+        if window_len < MIN_WINDOW_SAMPLES {
+            return Err(ExtractError::WindowTooShort {
+                file: file.to_string(),
+                channel: channel.to_string(),
+                window_s,
+                sample_rate_hz,
+                samples: window_len,
+            });
+        }
+        let extractor = Extractor::new(
+            sample_rate_hz,
+            window_len,
+            ExtractorConfig::for_window(sample_rate_hz, window_len),
+        )
+        .map_err(|source| ExtractError::Extractor {
+            file: file.to_string(),
+            channel: channel.to_string(),
+            source,
+        })?;
+        Ok(Self {
+            channel: channel.to_string(),
+            unit: unit.to_string(),
+            sample_rate_hz,
+            window_len,
+            buf: Vec::with_capacity(window_len),
+            start_index: 0,
+            next_index: 0,
+            extractor,
+            run: RunState::default(),
+            rows: Vec::new(),
+            start_time_ns: None,
+            load_nm: None,
+            label: String::new(),
+            dropped_windows: 0,
+            dropped_samples: 0,
+            nonfinite_samples: 0,
+        })
+    }
+
+    /// Drops the partial window (before a gap or at the end).
+    pub fn drop_partial(&mut self) {
+        if !self.buf.is_empty() {
+            self.dropped_windows += 1;
+            self.dropped_samples += self.buf.len() as u64;
+            self.buf.clear();
+        }
+    }
+
+    /// Adds samples whose first has channel index `first_index`.
+    pub fn push<T: Copy + Into<f64>>(
+        &mut self,
+        first_index: u64,
+        samples: &[T],
+        file: &str,
+        kin: &Kinematics,
+    ) -> Result<(), ExtractError> {
+        let mut samples = samples;
+        if first_index > self.next_index {
+            // Gap: the window in progress would span missing samples.
+            self.drop_partial();
+            self.next_index = first_index;
+        } else if first_index < self.next_index {
+            // Overlap: skip the samples already seen.
+            let skip = ((self.next_index - first_index) as usize).min(samples.len());
+            samples = &samples[skip..];
+        }
+        if self.buf.is_empty() {
+            self.start_index = self.next_index;
+        }
+        for &s in samples {
+            self.buf.push(s.into());
+            self.next_index += 1;
+            if self.buf.len() == self.window_len {
+                let window_start_s = self.start_index as f64 / self.sample_rate_hz;
+                let features = self
+                    .extractor
+                    .extract(&self.buf, window_start_s, kin, &mut self.run)
+                    .map_err(|source: FeatureError| ExtractError::Window {
+                        file: file.to_string(),
+                        channel: self.channel.clone(),
+                        window_start_s,
+                        source,
+                    })?;
+                self.nonfinite_samples += features.nonfinite_count;
+                self.rows.push(FeatureRow {
+                    file: file.to_string(),
+                    channel: self.channel.clone(),
+                    unit: self.unit.clone(),
+                    window_start_s,
+                    window_start_utc_us: self
+                        .start_time_ns
+                        .map(|t0| (t0 / 1000) as i64 + (window_start_s * 1e6).round() as i64),
+                    load_nm: self.load_nm,
+                    label: self.label.clone(),
+                    features,
+                });
+                self.buf.clear();
+                self.start_index = self.next_index;
+            }
+        }
+        Ok(())
+    }
+
+    /// The plot of the last full window, if there was one.
+    pub fn plot(&self, teeth: Option<(u32, u32)>) -> Option<ChannelPlot> {
+        let last = self.rows.last()?;
+        let spectrum = self.extractor.spectrum();
+        Some(ChannelPlot {
+            file: last.file.clone(),
+            channel: self.channel.clone(),
+            unit: self.unit.clone(),
+            window_start_s: last.window_start_s,
+            frequency_step_hz: spectrum.frequency_step_hz,
+            amplitude: spectrum.amplitude.clone(),
+            tsa: [
+                self.extractor.last_tsa(false).to_vec(),
+                self.extractor.last_tsa(true).to_vec(),
+            ],
+            shaft_hz: last.features.shaft_frequency_hz,
+            gear_shaft_hz: last.features.gear_shaft_frequency_hz,
+            mesh_hz: last.features.mesh_frequency_hz,
+            teeth,
+        })
+    }
+}
