@@ -10,6 +10,8 @@
 //!   deviation of Gaussian data);
 //! * the number of windows behind them.
 
+use crate::features::{Column as FeatureColumn, FeatureRow};
+
 /// `1 / Phi^-1(3/4)`: makes the MAD a consistent estimator of a Gaussian standard deviation.
 pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
 
@@ -160,6 +162,63 @@ pub struct FeatureSet {
 }
 
 impl FeatureSet {
+    /// The windows of extracted feature rows, in memory: the numeric columns of the feature
+    /// table other than the identification ones, in its order (what reading the table back
+    /// with `io::feature_table::read_feature_table` gives).
+    pub fn from_rows(rows: &[FeatureRow]) -> FeatureSet {
+        let mut names = vec!["nonfinite_samples".to_string()];
+        let numeric = |c: &FeatureColumn| match c {
+            FeatureColumn::Float(v) => Some(v.unwrap_or(f64::NAN)),
+            FeatureColumn::Count(n) => Some(*n as f64),
+            FeatureColumn::Text(_) => None,
+        };
+        if let Some(first) = rows.first() {
+            names.extend(
+                first
+                    .features
+                    .columns()
+                    .iter()
+                    .filter(|(_, c)| numeric(c).is_some())
+                    .map(|(n, _)| n.to_string()),
+            );
+        }
+        let records = rows
+            .iter()
+            .map(|r| {
+                let mut values = vec![r.features.nonfinite_count as f64];
+                values.extend(r.features.columns().iter().filter_map(|(_, c)| numeric(c)));
+                FeatureRecord {
+                    file: r.file.clone(),
+                    channel: r.channel.clone(),
+                    unit: r.unit.clone(),
+                    window_start_s: r.window_start_s,
+                    shaft_hz: r.features.shaft_frequency_hz.filter(|f| f.is_finite()),
+                    load_nm: r.load_nm.filter(|f| f.is_finite()),
+                    values,
+                }
+            })
+            .collect();
+        FeatureSet { names, records }
+    }
+
+    /// Appends the windows of `more`, aligning the feature columns by name (a column one side
+    /// lacks is NaN there).
+    pub fn merge(&mut self, more: FeatureSet) {
+        if self.names.is_empty() && self.records.is_empty() {
+            *self = more;
+            return;
+        }
+        let idx: Vec<usize> = more.names.iter().map(|n| self.ensure(n)).collect();
+        let width = self.names.len();
+        for r in more.records {
+            let mut values = vec![f64::NAN; width];
+            for (k, v) in r.values.into_iter().enumerate() {
+                values[idx[k]] = v;
+            }
+            self.records.push(FeatureRecord { values, ..r });
+        }
+    }
+
     /// Column index of feature `name`.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.names.iter().position(|n| n == name)

@@ -9,11 +9,12 @@ use serde_json::json;
 use crate::baseline::{
     Baseline, BaselineKind, BaselineOptions, DEFAULT_MIN_WINDOWS, FeatureSet, GearIdentity,
 };
+use crate::features::FEATURE_SCHEMA_VERSION;
 use crate::io::config::load_gear_file;
-use crate::io::feature_table::{read_feature_table, table_to_set};
+use crate::io::feature_table::read_feature_table;
 use crate::io::scenario::load_scenario;
 
-use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
+use super::features::{Extracted, InputArgs, extract};
 use super::simulate::{RunInput, execute};
 use super::{CliResult, print_json};
 
@@ -95,7 +96,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         let mut set = FeatureSet::default();
         for t in &args.tables {
             let s = read_feature_table(t, FEATURE_SCHEMA_VERSION)?;
-            merge(&mut set, s);
+            set.merge(s);
         }
         let gear = match &args.gear {
             Some(g) => Some(identity(g)?),
@@ -132,24 +133,6 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         );
     }
     Ok(0)
-}
-
-/// Appends the windows of `more` to `set`, aligning the feature columns by name.
-pub(crate) fn merge(set: &mut FeatureSet, more: FeatureSet) {
-    if set.names.is_empty() && set.records.is_empty() {
-        *set = more;
-        return;
-    }
-    let idx: Vec<usize> = more.names.iter().map(|n| set.ensure(n)).collect();
-    let width = set.names.len();
-    for r in more.records {
-        let mut values = vec![f64::NAN; width];
-        for (k, v) in r.values.into_iter().enumerate() {
-            values[idx[k]] = v;
-        }
-        set.records
-            .push(crate::baseline::FeatureRecord { values, ..r });
-    }
 }
 
 /// The identity of a gear file.
@@ -262,8 +245,7 @@ fn model_baseline(
     if let Some((p, e)) = failed.first() {
         bail!("{}: {e}", p.display());
     }
-    let table = feature_table(&rows);
-    let set = table_to_set(&table, "model-based runs", FEATURE_SCHEMA_VERSION)?;
+    let set = FeatureSet::from_rows(&rows);
     let gear = GearIdentity {
         name: loaded.gear.spec.name.clone(),
         pinion_teeth: loaded.gear.spec.pinion.teeth,

@@ -7,17 +7,16 @@ use anyhow::{Context, bail};
 use serde_json::json;
 
 use crate::baseline::{Baseline, FeatureSet};
+use crate::features::FEATURE_SCHEMA_VERSION;
 use crate::flags::{
     CompareOptions, Level, LogVerdict, Persistence, Thresholds, compare, unanalysed_log,
 };
 use crate::io::csv_log::is_csv_path;
-use crate::io::feature_table::{read_feature_table, table_to_set};
+use crate::io::feature_table::{is_feature_csv, read_feature_table};
 use crate::io::table::{Column, Table};
 
-use super::baseline::{merge, read_baseline};
-use super::features::{
-    ChannelPlot, Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table,
-};
+use super::baseline::read_baseline;
+use super::features::{ChannelPlot, Extracted, InputArgs, extract};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm compare`.
@@ -81,18 +80,6 @@ pub(crate) struct Compared {
     pub plots: Vec<ChannelPlot>,
 }
 
-/// Whether a `.csv` path is a feature table (header with file, channel and window_start_s)
-/// rather than a CSV log.
-fn is_feature_csv(path: &Path) -> bool {
-    let Ok(mut r) = csv::Reader::from_path(path) else {
-        return false;
-    };
-    let Ok(h) = r.headers() else { return false };
-    ["file", "channel", "window_start_s"]
-        .iter()
-        .all(|c| h.iter().any(|x| x == *c))
-}
-
 fn is_table(path: &Path) -> bool {
     let ext = path
         .extension()
@@ -142,7 +129,7 @@ pub(crate) fn compare_inputs(
     let mut failed: Vec<(String, String)> = Vec::new();
     for t in &tables {
         match read_feature_table(t, FEATURE_SCHEMA_VERSION) {
-            Ok(s) => merge(&mut set, s),
+            Ok(s) => set.merge(s),
             Err(e) => {
                 eprintln!("warning: {e}");
                 failed.push((t.display().to_string(), e.to_string()));
@@ -220,11 +207,7 @@ pub(crate) fn compare_inputs(
             }
         }
         if !rows.is_empty() {
-            let table = feature_table(&rows);
-            merge(
-                &mut set,
-                table_to_set(&table, "extracted features", FEATURE_SCHEMA_VERSION)?,
-            );
+            set.merge(FeatureSet::from_rows(&rows));
         }
     }
     let mut verdicts = if set.records.is_empty() {

@@ -17,13 +17,13 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use serde_json::json;
 
-use crate::baseline::{Baseline, BaselineKind, BaselineOptions};
+use crate::baseline::{Baseline, BaselineKind, BaselineOptions, FeatureSet};
 use crate::flags::CompareOptions;
-use crate::io::feature_table::table_to_set;
+use crate::io::feature_table::table_from_rows;
 
 use super::baseline::{identity, write_baseline};
 use super::compare::{compare_inputs, flag_table, verdict_json};
-use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
+use super::features::{Extracted, InputArgs, extract};
 use super::generate::{self, generate};
 use super::report::{report_data, write_analysis_logs, write_report};
 use super::{CliResult, print_json};
@@ -116,11 +116,11 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     if let Some((p, e)) = failed.first() {
         bail!("{}: {e}", p.display());
     }
-    let table = feature_table(&rows);
+    let table = table_from_rows(&rows);
     let features_path = table
         .write(&out.join("fleet-features.parquet"))
         .context("writing the fleet's feature table")?;
-    let set = table_to_set(&table, "fleet features", FEATURE_SCHEMA_VERSION)?;
+    let set = FeatureSet::from_rows(&rows);
 
     step(json_out, t0, "building the baseline");
     let baseline = Baseline::build(

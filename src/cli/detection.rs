@@ -16,14 +16,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use serde_json::json;
 
-use crate::baseline::{Baseline, BaselineKind, BaselineOptions};
+use crate::baseline::{Baseline, BaselineKind, BaselineOptions, FeatureSet};
 use crate::flags::{CompareOptions, Finding, Level};
 use crate::geometry::PairGeometry;
-use crate::io::feature_table::table_to_set;
 use crate::io::scenario::load_scenario;
 
 use super::compare::compare_inputs;
-use super::features::{Extracted, FEATURE_SCHEMA_VERSION, InputArgs, extract, feature_table};
+use super::features::{Extracted, InputArgs, extract};
 use super::generate::{self, generate};
 use super::{CliResult, print_json};
 
@@ -176,7 +175,7 @@ pub(crate) fn run(
     if let Some((p, e)) = failed.first() {
         bail!("{}: {e}", p.display());
     }
-    let set = table_to_set(&feature_table(&rows), "fleet", FEATURE_SCHEMA_VERSION)?;
+    let set = FeatureSet::from_rows(&rows);
     let baseline = Baseline::build(
         &set,
         BaselineKind::DataDriven,

@@ -14,18 +14,15 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use crate::features::{
-    Column as FeatureColumn, Extractor, ExtractorConfig, Kinematics, RunState, SpeedSource,
-    WindowFeatures,
+    Extractor, ExtractorConfig, FEATURE_SCHEMA_VERSION, FeatureRow, Kinematics, RunState,
+    SpeedSource,
 };
 use crate::io::config::{load_gear_file, parse_gear_file};
 use crate::io::csv_log::{CsvLog, is_csv_path};
+use crate::io::feature_table::table_from_rows;
 use crate::io::mcap::{LogReader, TOPIC_TACHO, VIBRATION_TOPIC_PREFIX};
-use crate::io::table::{Column, Table};
 
 use super::{CliResult, print_json};
-
-/// Version of the feature table's layout, written in its `schema_version` column.
-pub const FEATURE_SCHEMA_VERSION: u64 = 2;
 
 /// Rows of a CSV log read at a time.
 const CSV_BLOCK_ROWS: usize = 8192;
@@ -84,24 +81,9 @@ pub struct InputArgs {
     pub shaft_hz: Option<f64>,
 }
 
-/// One row of the table before it is written.
-pub(crate) struct Row {
-    pub(crate) file: String,
-    pub(crate) channel: String,
-    pub(crate) unit: String,
-    pub(crate) window_start_s: f64,
-    /// Window start as microseconds since the Unix epoch (UTC), where the log gives its start.
-    pub(crate) window_start_utc_us: Option<i64>,
-    /// Pinion torque of the run (N m), where the log's metadata gives it.
-    pub(crate) load_nm: Option<f64>,
-    /// The log's label (metadata), empty when none.
-    pub(crate) label: String,
-    pub(crate) features: WindowFeatures,
-}
-
 /// What one file gave.
 struct FileOutcome {
-    rows: Vec<Row>,
+    rows: Vec<FeatureRow>,
     plots: Vec<ChannelPlot>,
     summary: serde_json::Value,
 }
@@ -200,7 +182,7 @@ pub(crate) fn settings(input: &InputArgs, logs: &[PathBuf]) -> CliResult<Setting
 /// What a set of files gave: rows sorted by (file, channel, window), per-file summaries and
 /// the files that failed (with the reason).
 pub(crate) struct Extracted {
-    pub(crate) rows: Vec<Row>,
+    pub(crate) rows: Vec<FeatureRow>,
     pub(crate) plots: Vec<ChannelPlot>,
     pub(crate) files: Vec<serde_json::Value>,
     pub(crate) failed: Vec<(PathBuf, String)>,
@@ -294,7 +276,7 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     }
 
     let n_rows = rows.len();
-    let table = feature_table(&rows);
+    let table = table_from_rows(&rows);
     let written = table
         .write(&args.out)
         .with_context(|| format!("writing the feature table {}", args.out.display()))?;
@@ -328,83 +310,6 @@ fn one_line(e: &anyhow::Error) -> String {
         .replace('\n', " ")
 }
 
-/// The feature table: identification columns, then [`WindowFeatures::columns`].
-pub(crate) fn feature_table(rows: &[Row]) -> Table {
-    let mut t = Table::default();
-    t.push(
-        "file",
-        Column::Str(rows.iter().map(|r| r.file.clone()).collect()),
-    );
-    t.push(
-        "channel",
-        Column::Str(rows.iter().map(|r| r.channel.clone()).collect()),
-    );
-    t.push(
-        "unit",
-        Column::Str(rows.iter().map(|r| r.unit.clone()).collect()),
-    );
-    t.push(
-        "window_start_s",
-        Column::F64(rows.iter().map(|r| r.window_start_s).collect()),
-    );
-    t.push(
-        "window_start_utc_us",
-        Column::OptI64(rows.iter().map(|r| r.window_start_utc_us).collect()),
-    );
-    t.push(
-        "load_nm",
-        Column::F64(rows.iter().map(|r| r.load_nm.unwrap_or(f64::NAN)).collect()),
-    );
-    t.push(
-        "label",
-        Column::Str(rows.iter().map(|r| r.label.clone()).collect()),
-    );
-    t.push(
-        "nonfinite_samples",
-        Column::U64(rows.iter().map(|r| r.features.nonfinite_count).collect()),
-    );
-    t.push(
-        "schema_version",
-        Column::U64(vec![FEATURE_SCHEMA_VERSION; rows.len()]),
-    );
-    let per_row: Vec<Vec<(&'static str, FeatureColumn)>> =
-        rows.iter().map(|r| r.features.columns()).collect();
-    for (c, name) in WindowFeatures::COLUMN_NAMES.iter().enumerate() {
-        let first = per_row.first().map(|r| r[c].1);
-        let column = match first {
-            Some(FeatureColumn::Count(_)) => Column::U64(
-                per_row
-                    .iter()
-                    .map(|r| match r[c].1 {
-                        FeatureColumn::Count(v) => v,
-                        _ => 0,
-                    })
-                    .collect(),
-            ),
-            Some(FeatureColumn::Text(_)) => Column::Str(
-                per_row
-                    .iter()
-                    .map(|r| match r[c].1 {
-                        FeatureColumn::Text(s) => s.to_string(),
-                        _ => String::new(),
-                    })
-                    .collect(),
-            ),
-            _ => Column::F64(
-                per_row
-                    .iter()
-                    .map(|r| match r[c].1 {
-                        FeatureColumn::Float(v) => v.unwrap_or(f64::NAN),
-                        _ => f64::NAN,
-                    })
-                    .collect(),
-            ),
-        };
-        t.push(*name, column);
-    }
-    t
-}
-
 /// The windows of one channel being cut and extracted.
 struct ChannelWindows {
     channel: String,
@@ -419,7 +324,7 @@ struct ChannelWindows {
     next_index: u64,
     extractor: Extractor,
     run: RunState,
-    rows: Vec<Row>,
+    rows: Vec<FeatureRow>,
     /// Time of sample 0 (ns since the Unix epoch), where the log gives it.
     start_time_ns: Option<u64>,
     load_nm: Option<f64>,
@@ -508,7 +413,7 @@ impl ChannelWindows {
                         )
                     })?;
                 self.nonfinite_samples += features.nonfinite_count;
-                self.rows.push(Row {
+                self.rows.push(FeatureRow {
                     file: file.to_string(),
                     channel: self.channel.clone(),
                     unit: self.unit.clone(),

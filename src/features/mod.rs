@@ -8,13 +8,14 @@
 //!   and level factor; [`Na4State`] forms NA4 and NB4 over a run.
 //! - [`Extractor`]: everything for one window given the [`Kinematics`] (tooth counts and a
 //!   speed source), returning a [`WindowFeatures`] row whose [`WindowFeatures::columns`] are the
-//!   feature-table columns.
+//!   feature-table columns; a [`FeatureRow`] is that row with the window's identification.
 //!
 //! NaN and infinite samples are counted and excluded: left out of the time-domain sums, and the
 //! Welch segments and TSA revolutions that hold them are skipped (and counted), never averaged.
 
 mod extractor;
 mod kinematics;
+mod row;
 mod time;
 mod tsa;
 
@@ -24,6 +25,7 @@ pub use extractor::{
 pub use kinematics::{
     DetectedLine, Kinematics, MIN_LINE_PROMINENCE, MIN_TEETH, SpeedSource, detect_fundamental,
 };
+pub use row::{FEATURE_SCHEMA_VERSION, FeatureRow};
 pub use time::{EvenMoments, TimeStats, even_moments, time_stats};
 pub use tsa::{
     GearSignals, MIN_POINTS_PER_REV, OrderSpec, ShaftMetrics, Tsa, derived_pulse_times,

@@ -1,9 +1,12 @@
-//! Feature tables (Parquet or CSV, as `gearcm features` writes them) read into a
-//! [`FeatureSet`] for the baseline and flag stages.
+//! Feature tables (Parquet or CSV): written from [`FeatureRow`]s as `gearcm features` writes
+//! them, and read back into a [`FeatureSet`] for the baseline and flag stages.
 
 use std::path::Path;
 
 use crate::baseline::{FeatureRecord, FeatureSet};
+use crate::features::{
+    Column as FeatureColumn, FEATURE_SCHEMA_VERSION, FeatureRow, WindowFeatures,
+};
 
 use super::table::{Column, Table, TableError};
 
@@ -18,6 +21,96 @@ const ID_COLUMNS: &[&str] = &[
     "label",
     "load_nm",
 ];
+
+/// The feature table of `rows`, as `gearcm features` writes it: identification columns, then
+/// [`WindowFeatures::columns`].
+pub fn table_from_rows(rows: &[FeatureRow]) -> Table {
+    let mut t = Table::default();
+    t.push(
+        "file",
+        Column::Str(rows.iter().map(|r| r.file.clone()).collect()),
+    );
+    t.push(
+        "channel",
+        Column::Str(rows.iter().map(|r| r.channel.clone()).collect()),
+    );
+    t.push(
+        "unit",
+        Column::Str(rows.iter().map(|r| r.unit.clone()).collect()),
+    );
+    t.push(
+        "window_start_s",
+        Column::F64(rows.iter().map(|r| r.window_start_s).collect()),
+    );
+    t.push(
+        "window_start_utc_us",
+        Column::OptI64(rows.iter().map(|r| r.window_start_utc_us).collect()),
+    );
+    t.push(
+        "load_nm",
+        Column::F64(rows.iter().map(|r| r.load_nm.unwrap_or(f64::NAN)).collect()),
+    );
+    t.push(
+        "label",
+        Column::Str(rows.iter().map(|r| r.label.clone()).collect()),
+    );
+    t.push(
+        "nonfinite_samples",
+        Column::U64(rows.iter().map(|r| r.features.nonfinite_count).collect()),
+    );
+    t.push(
+        "schema_version",
+        Column::U64(vec![FEATURE_SCHEMA_VERSION; rows.len()]),
+    );
+    let per_row: Vec<Vec<(&'static str, FeatureColumn)>> =
+        rows.iter().map(|r| r.features.columns()).collect();
+    for (c, name) in WindowFeatures::COLUMN_NAMES.iter().enumerate() {
+        let first = per_row.first().map(|r| r[c].1);
+        let column = match first {
+            Some(FeatureColumn::Count(_)) => Column::U64(
+                per_row
+                    .iter()
+                    .map(|r| match r[c].1 {
+                        FeatureColumn::Count(v) => v,
+                        _ => 0,
+                    })
+                    .collect(),
+            ),
+            Some(FeatureColumn::Text(_)) => Column::Str(
+                per_row
+                    .iter()
+                    .map(|r| match r[c].1 {
+                        FeatureColumn::Text(s) => s.to_string(),
+                        _ => String::new(),
+                    })
+                    .collect(),
+            ),
+            _ => Column::F64(
+                per_row
+                    .iter()
+                    .map(|r| match r[c].1 {
+                        FeatureColumn::Float(v) => v.unwrap_or(f64::NAN),
+                        _ => f64::NAN,
+                    })
+                    .collect(),
+            ),
+        };
+        t.push(*name, column);
+    }
+    t
+}
+
+/// Whether a `.csv` file is a feature table (a header with `file`, `channel` and
+/// `window_start_s`) rather than a CSV log; `false` when it cannot be read.
+pub fn is_feature_csv(path: &Path) -> bool {
+    let Ok(mut r) = csv::Reader::from_path(path) else {
+        return false;
+    };
+    let Ok(h) = r.headers() else { return false };
+    ["file", "channel", "window_start_s"]
+        .iter()
+        .all(|c| h.iter().any(|x| x == *c))
+}
 
 /// Why a feature table cannot be used.
 #[derive(Debug, thiserror::Error)]

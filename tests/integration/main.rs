@@ -7,6 +7,7 @@ mod compare_cli;
 mod dashboards;
 mod dynamics;
 mod dynamics_study;
+mod feature_row;
 mod features;
 mod features_cli;
 mod features_crack;
