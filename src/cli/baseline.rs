@@ -112,7 +112,11 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             speed_spread_pct: args.speed_spread_pct,
             load_spread_pct: args.load_spread_pct,
         };
-        let bar = progress_bar(args.runs as usize, "{bar:30} {pos}/{len} runs {elapsed}", json_out);
+        let bar = progress_bar(
+            args.runs as usize,
+            "{bar:30} {pos}/{len} runs {elapsed}",
+            json_out,
+        );
         let model = model_baseline(&loaded, &runs, options, &|| bar.inc(1));
         bar.finish_and_clear();
         let model = model?;

@@ -112,7 +112,11 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     check_gear(&args.input, &baseline).with_context(context)?;
     let logs: Vec<&PathBuf> = args.inputs.iter().filter(|p| !is_table(p)).collect();
     let settings = settings(&args.input, &logs).with_context(context)?;
-    let bar = progress_bar(args.inputs.len(), "{bar:30} {pos}/{len} files {msg}", json_out);
+    let bar = progress_bar(
+        args.inputs.len(),
+        "{bar:30} {pos}/{len} files {msg}",
+        json_out,
+    );
     let compared = compare_inputs(&args.inputs, &settings, &baseline, options, &|| bar.inc(1));
     bar.finish_and_clear();
     for note in &compared.notes {

@@ -41,7 +41,11 @@ pub struct Args {
 /// Runs `gearcm features`.
 pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let settings = settings(&args.input, &args.logs)?;
-    let bar = progress_bar(args.logs.len(), "{bar:30} {pos}/{len} files {msg}", json_out);
+    let bar = progress_bar(
+        args.logs.len(),
+        "{bar:30} {pos}/{len} files {msg}",
+        json_out,
+    );
     let extracted = extract_files(&args.logs, &settings, &|| bar.inc(1));
     bar.finish_and_clear();
     say_extracted(&extracted);

@@ -13,7 +13,6 @@ use crate::stiffness::{MeshCurve, MeshModel, Quadrature, iso6336};
 use super::common::DEFAULT_LINE_LOAD_N_PER_M;
 use super::{CliResult, print_json};
 
-
 /// Arguments of `gearcm stiffness`.
 #[derive(Debug, clap::Args)]
 #[command(

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::fault::FaultConfig;
-use crate::geometry::{GearSpec, LeadCrowning, Material, PairSpec, Relief, RootModel, rad_from_deg};
+use crate::geometry::{
+    GearSpec, LeadCrowning, Material, PairSpec, Relief, RootModel, rad_from_deg,
+};
 
 /// Why a configuration file cannot be used.
 #[derive(Debug, thiserror::Error)]

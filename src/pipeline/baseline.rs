@@ -4,7 +4,9 @@
 
 use rayon::prelude::*;
 
-use crate::baseline::{Baseline, BaselineKind, BaselineOptions, BuildError, FeatureSet, GearIdentity};
+use crate::baseline::{
+    Baseline, BaselineKind, BaselineOptions, BuildError, FeatureSet, GearIdentity,
+};
 use crate::geometry::PairSpec;
 use crate::io::scenario::{LoadedScenario, RunRequest, ScenarioError};
 

@@ -483,7 +483,13 @@ pub fn extract_log<S: LogSource>(
         .iter()
         .map(|&i| {
             let c = &log.channels()[i];
-            ChannelWindows::new(&file, &c.topic, &c.unit, c.sample_rate_hz, settings.window_s)
+            ChannelWindows::new(
+                &file,
+                &c.topic,
+                &c.unit,
+                c.sample_rate_hz,
+                settings.window_s,
+            )
         })
         .collect::<Result<Vec<_>, _>>()?;
     let load_nm = log.metadata().and_then(|m| metadata_torque_nm(&m.extra));

@@ -93,9 +93,12 @@ impl Generated {
 
     /// The failed points: file name and reason.
     pub fn failures(&self) -> impl Iterator<Item = (&str, &str)> {
-        self.results
-            .iter()
-            .filter_map(|r| r.outcome.as_ref().err().map(|e| (r.file.as_str(), e.as_str())))
+        self.results.iter().filter_map(|r| {
+            r.outcome
+                .as_ref()
+                .err()
+                .map(|e| (r.file.as_str(), e.as_str()))
+        })
     }
 }
 
@@ -114,10 +117,7 @@ pub fn run_points<T: Send>(
 ) -> (Vec<Result<T, String>>, Vec<Option<RunRequest>>) {
     let at = plan.path.display().to_string();
     let requests: Vec<Result<RunRequest, String>> = (0..plan.points.len())
-        .map(|i| {
-            plan.request(i)
-                .map_err(|e| format!("{at}: point {i}: {e}"))
-        })
+        .map(|i| plan.request(i).map_err(|e| format!("{at}: point {i}: {e}")))
         .collect();
     let results = requests
         .par_iter()

@@ -149,4 +149,3 @@ pub fn labels_table(
     t.push("dte_rms_m", stat(|o| o.stats.dte_rms_m));
     t
 }
-

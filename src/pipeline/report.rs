@@ -295,8 +295,7 @@ pub fn write_analysis_logs(dir: &Path, compared: &Compared) -> Result<Vec<PathBu
         let meta = LogMetadata::new(v.diagnosis.finding.name(), 0, String::new())
             .with("source", v.file.clone())
             .with("status", v.status.name());
-        let mut w = AnalysisWriter::create(&path, &meta, 0)
-            .map_err(analysis(&path))?;
+        let mut w = AnalysisWriter::create(&path, &meta, 0).map_err(analysis(&path))?;
         for c in &v.channels {
             let ch = sensor_name(&c.channel);
             for win in &c.windows {
@@ -354,11 +353,7 @@ pub fn write_analysis_logs(dir: &Path, compared: &Compared) -> Result<Vec<PathBu
                 }
             }
         }
-        out.push(
-            w.finish()
-                .map_err(analysis(&path))?
-                .path,
-        );
+        out.push(w.finish().map_err(analysis(&path))?.path);
     }
     Ok(out)
 }

@@ -5,9 +5,7 @@
 //! A window left shorter at the end of a channel, or before a gap in its sample indices, is
 //! dropped and counted; samples that overlap ones already seen are skipped.
 
-use crate::features::{
-    Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState,
-};
+use crate::features::{Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState};
 
 use super::extract::{ChannelPlot, ExtractError};
 

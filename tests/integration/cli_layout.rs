@@ -105,7 +105,14 @@ fn the_layout_check_sees_a_sibling_import() {
 fn the_pipeline_knows_nothing_of_argument_parsing() {
     for file in rust_files(&root().join("src/pipeline")) {
         let text = std::fs::read_to_string(&file).unwrap();
-        for forbidden in ["clap", "anyhow", "crate::cli", "indicatif", "println!", "eprintln!"] {
+        for forbidden in [
+            "clap",
+            "anyhow",
+            "crate::cli",
+            "indicatif",
+            "println!",
+            "eprintln!",
+        ] {
             assert!(
                 !text.contains(forbidden),
                 "{} uses {forbidden}",

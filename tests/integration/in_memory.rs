@@ -55,7 +55,10 @@ fn a_run_kept_in_memory_gives_the_features_of_its_log() {
         a.file = b.file.clone();
         assert_eq!(format!("{a:?}"), format!("{b:?}"));
     }
-    assert_eq!(in_memory.summary["pinion_teeth"], from_log.summary["pinion_teeth"]);
+    assert_eq!(
+        in_memory.summary["pinion_teeth"],
+        from_log.summary["pinion_teeth"]
+    );
     assert_eq!(
         in_memory.summary["details"]["tacho"],
         from_log.summary["details"]["tacho"]

@@ -20,6 +20,6 @@ mod report_browser;
 mod signal;
 mod simulate;
 mod stiffness;
-mod sweep_faults;
 mod support;
+mod sweep_faults;
 mod tolerance;

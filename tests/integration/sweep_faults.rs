@@ -13,10 +13,22 @@ fn root() -> PathBuf {
 /// A bad fault body (TOML keys after `kind`, `member`, `tooth`) and the key the error must name.
 const BAD: &[(&str, &str)] = &[
     // A dimension of another kind: the sweep copy used to drop it in silence.
-    ("kind = \"root_crack\"\ndepth_mm = 1.0\nwidth_mm = 5.0", "width_mm"),
-    ("kind = \"broken_tooth\"\nlost_height_mm = 2.0\ndepth_mm = 1.0", "depth_mm"),
-    ("kind = \"missing_tooth\"\nlost_height_mm = 2.0", "lost_height_mm"),
-    ("kind = \"spall\"\nwidth_mm = 10.0\nlength_mm = 2.0\nangle_deg = 30.0", "angle_deg"),
+    (
+        "kind = \"root_crack\"\ndepth_mm = 1.0\nwidth_mm = 5.0",
+        "width_mm",
+    ),
+    (
+        "kind = \"broken_tooth\"\nlost_height_mm = 2.0\ndepth_mm = 1.0",
+        "depth_mm",
+    ),
+    (
+        "kind = \"missing_tooth\"\nlost_height_mm = 2.0",
+        "lost_height_mm",
+    ),
+    (
+        "kind = \"spall\"\nwidth_mm = 10.0\nlength_mm = 2.0\nangle_deg = 30.0",
+        "angle_deg",
+    ),
     // A dimension the kind needs.
     ("kind = \"spall\"\nwidth_mm = 10.0", "length_mm"),
     ("kind = \"root_crack\"", "depth_mm"),
@@ -47,7 +59,10 @@ fn gear_files_and_sweeps_refuse_the_same_bad_fault_specs() {
         let gear = parse_gear_file(&gear_file(fault), Path::new("pair.toml"))
             .expect_err(&format!("gear file accepted {fault:?}"))
             .to_string();
-        assert!(gear.contains(&format!("fault[0].{key}")), "{fault:?}: {gear}");
+        assert!(
+            gear.contains(&format!("fault[0].{key}")),
+            "{fault:?}: {gear}"
+        );
         let sweep = parse_sweep(&sweep_file(fault), &sweep_path())
             .expect_err(&format!("sweep accepted {fault:?}"))
             .to_string();
@@ -82,5 +97,8 @@ fn a_random_fault_kind_needs_its_severity_range() {
     assert!(e.contains("random.spall_length_mm"), "{e}");
     let text = text.replace("\"spall\"]", "\"pitting\"]");
     let e = parse_sweep(&text, &sweep_path()).unwrap_err().to_string();
-    assert!(e.contains("random.fault_kind[1]") && e.contains("pitting"), "{e}");
+    assert!(
+        e.contains("random.fault_kind[1]") && e.contains("pitting"),
+        "{e}"
+    );
 }

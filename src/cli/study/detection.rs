@@ -116,8 +116,7 @@ pub(crate) fn run(scenario: &Path, scale: f64, fleet_logs: u32, json_out: bool) 
     } else {
         println!(
             "pinion crack range {limit_mm:.2} mm (half: {half:.2} mm); baseline from {} healthy logs ({} windows)",
-            study.fleet_logs,
-            baseline.windows
+            study.fleet_logs, baseline.windows
         );
         print!("| class | logs | flagged |");
         for f in FINDINGS {
