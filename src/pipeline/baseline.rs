@@ -133,7 +133,7 @@ pub fn model_baseline(
     loaded: &LoadedScenario,
     runs: &ModelRuns,
     options: BaselineOptions,
-    progress: &Progress,
+    progress: &Progress<'_>,
 ) -> Result<ModelBaseline, BaselineStageError> {
     if runs.runs == 0 {
         return Err(BaselineStageError::NoRuns);

@@ -109,7 +109,7 @@ pub fn compare_inputs(
     settings: &ExtractSettings,
     baseline: &Baseline,
     options: CompareOptions,
-    progress: &Progress,
+    progress: &Progress<'_>,
 ) -> Compared {
     let (tables, logs): (Vec<&PathBuf>, Vec<&PathBuf>) = inputs.iter().partition(|p| is_table(p));
     let mut set = FeatureSet::default();

@@ -95,7 +95,7 @@ pub fn detection_study(
     loaded: &LoadedScenario,
     scale: f64,
     fleet_logs: u32,
-    progress: &Progress,
+    progress: &Progress<'_>,
 ) -> Result<DetectionStudy, DetectionError> {
     let at = loaded.path.display().to_string();
     let (pair, _) =

@@ -49,7 +49,7 @@ pub enum ExtractError {
     },
     /// The MCAP log cannot be read.
     #[error(transparent)]
-    Mcap(#[from] McapError),
+    Mcap(Box<McapError>),
     /// No vibration channel.
     #[error("{file}: no `{VIBRATION_TOPIC_PREFIX}*` channel; topics found: {topics}")]
     NoVibration {
@@ -65,7 +65,7 @@ pub enum ExtractError {
         file: String,
         /// What went wrong.
         #[source]
-        source: McapError,
+        source: Box<McapError>,
     },
     /// Tooth counts and speed do not make kinematics.
     #[error("{file}")]
@@ -117,6 +117,12 @@ pub enum ExtractError {
         #[source]
         source: FeatureError,
     },
+}
+
+impl From<McapError> for ExtractError {
+    fn from(e: McapError) -> Self {
+        ExtractError::Mcap(Box::new(e))
+    }
 }
 
 /// How logs are read into features, checked by the caller: window length (s), sample rate of
@@ -233,7 +239,7 @@ impl Extracted {
 pub fn extract_files(
     paths: &[impl AsRef<Path> + Sync],
     settings: &ExtractSettings,
-    progress: &Progress,
+    progress: &Progress<'_>,
 ) -> Extracted {
     let outcomes: Vec<Result<LogFeatures, ExtractError>> = paths
         .par_iter()
@@ -467,7 +473,7 @@ pub fn extract_log<S: LogSource>(
         (None, Some(t)) => {
             let p = pulse_times(log, t).map_err(|source| ExtractError::Tacho {
                 file: file.clone(),
-                source,
+                source: Box::new(source),
             })?;
             tacho_note = match &p {
                 None => "/tacho is flat: no pulse found".to_string(),

@@ -112,7 +112,7 @@ pub fn log_name(i: usize) -> String {
 /// point could not make one).
 pub fn run_points<T: Send>(
     plan: &SweepPlan,
-    progress: &Progress,
+    progress: &Progress<'_>,
     run: impl Fn(usize, &RunRequest) -> Result<T, String> + Sync,
 ) -> (Vec<Result<T, String>>, Vec<Option<RunRequest>>) {
     let at = plan.path.display().to_string();
@@ -145,7 +145,7 @@ pub fn simulate_to_log(request: &RunRequest, out: &Path) -> Result<RunOutcome, S
 pub fn generate(
     plan: &SweepPlan,
     out: &Path,
-    progress: &Progress,
+    progress: &Progress<'_>,
 ) -> Result<Generated, GenerateError> {
     std::fs::create_dir_all(out).map_err(|source| GenerateError::Folder {
         path: out.to_path_buf(),

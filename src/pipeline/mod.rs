@@ -40,7 +40,7 @@ pub use warnings::Warnings;
 
 /// Called once per finished unit of long work (a simulated point, an extracted file), from any
 /// thread: a progress bar's `inc(1)`, or nothing.
-pub type Progress = dyn Fn() + Sync;
+pub type Progress<'a> = dyn Fn() + Sync + 'a;
 
 /// No progress report.
 pub fn no_progress() {}

@@ -35,7 +35,7 @@ pub enum ReportError {
         path: PathBuf,
         /// What went wrong.
         #[source]
-        source: AnalysisError,
+        source: Box<AnalysisError>,
     },
     /// The HTML file cannot be written.
     #[error("writing the report {path}")]
@@ -51,7 +51,7 @@ pub enum ReportError {
 fn analysis(path: &Path) -> impl Fn(AnalysisError) -> ReportError + '_ {
     move |source| ReportError::Analysis {
         path: path.to_path_buf(),
-        source,
+        source: Box::new(source),
     }
 }
 

@@ -63,7 +63,7 @@ pub enum SimulateError {
         path: PathBuf,
         /// What went wrong.
         #[source]
-        source: McapError,
+        source: Box<McapError>,
     },
     /// A sample is not finite as `f32` (the dynamics diverged).
     #[error("{path}: {topic}: sample {index} is {value}, not a finite f32")]
@@ -106,12 +106,10 @@ pub struct RunOutcome {
     pub warnings: Vec<Warning>,
 }
 
-type Generator = SignalGenerator<MeshTable, OperatingProfile>;
-
 /// A built run, ready to stream.
 pub struct Simulation {
     plan: RunPlan,
-    generator: Generator,
+    generator: SignalGenerator<MeshTable, OperatingProfile>,
     substeps: u32,
     mean_stiffness_n_per_m: f64,
     warnings: Vec<Warning>,
@@ -131,14 +129,26 @@ fn stage<E: std::error::Error + Send + Sync + 'static>(
     }
 }
 
+/// The 6-DOF simulator of a spur pair on its mesh table, driven by an operating profile.
+pub type SpurSimulator = Simulator<MeshTable, OperatingProfile>;
+
+/// A built simulator and what building it found.
+pub struct BuiltSimulator {
+    /// The simulator, at time 0.
+    pub simulator: SpurSimulator,
+    /// Mean mesh stiffness of the table (N/m).
+    pub mean_stiffness_n_per_m: f64,
+    /// What the geometry said about the pair.
+    pub warnings: Vec<Warning>,
+}
+
 /// The simulator of a run: geometry, mesh table at the run's load, 6-DOF model and drive.
 /// `simulate`, generated sweeps, model-based baselines and `gearcm study dynamics` all build
-/// their runs here. Returns the simulator, the table's mean stiffness (N/m) and the geometry's
-/// warnings.
+/// their runs here.
 pub fn build_simulator(
     request: &RunRequest,
     sample_rate_hz: f64,
-) -> Result<(Simulator<MeshTable, OperatingProfile>, f64, Vec<Warning>), SimulateError> {
+) -> Result<BuiltSimulator, SimulateError> {
     let f = &request.scenario;
     let (op, dy) = (&f.operating, &f.dynamics);
     let (pair, warnings) = PairGeometry::new(request.spec.clone())
@@ -193,7 +203,11 @@ pub fn build_simulator(
     config.average_table_over_step = !request.integrator.point_sampled_table;
     let simulator =
         Simulator::new(model, table, profile, config).map_err(stage(request, "[dynamics]"))?;
-    Ok((simulator, mean_stiffness_n_per_m, warnings))
+    Ok(BuiltSimulator {
+        simulator,
+        mean_stiffness_n_per_m,
+        warnings,
+    })
 }
 
 impl Simulation {
@@ -202,7 +216,11 @@ impl Simulation {
         let request = plan.request();
         let sig = &request.scenario.signal;
         let fs = sig.sample_rate_hz;
-        let (simulator, mean_stiffness_n_per_m, warnings) = build_simulator(request, fs)?;
+        let BuiltSimulator {
+            simulator,
+            mean_stiffness_n_per_m,
+            warnings,
+        } = build_simulator(request, fs)?;
         let substeps = simulator.substeps();
         let modes: Vec<StructuralMode> = sig
             .resonance
@@ -290,7 +308,7 @@ impl Simulation {
         let topic = log::vibration_topic(&r.scenario.signal.sensor);
         let write = |source| SimulateError::Write {
             path: out.to_path_buf(),
-            source,
+            source: Box::new(source),
         };
         let mut writer =
             LogWriter::create(out, &self.metadata(), LogWriterOptions::default()).map_err(write)?;

@@ -405,7 +405,7 @@ fn dte_samples(gear: &LoadedGear, x1: f64, zeta: f64) -> CliResult<Vec<f64>> {
         overrides: serde_json::Value::Null,
         integrator: IntegratorSettings::default(),
     };
-    let (mut sim, ..) = build_simulator(&request, fs)?;
+    let mut sim = build_simulator(&request, fs)?.simulator;
     let mut out = Vec::with_capacity((0.2 * fs) as usize);
     for i in 0..(duration_s * fs) as usize {
         let s = sim.step();
