@@ -23,3 +23,4 @@ mod stiffness;
 mod support;
 mod sweep_faults;
 mod tolerance;
+mod warnings_once;
