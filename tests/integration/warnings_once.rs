@@ -21,6 +21,11 @@ fn the_demo_says_the_seed_pair_fit_range_warning_once() {
     let warnings = j["warnings"].as_array().unwrap();
     assert_eq!(warnings.len(), 1, "{j}");
     assert_eq!(warnings[0]["code"], "foundation_range");
-    assert!(warnings[0]["message"].as_str().unwrap().contains("theta_f = 0.1403 rad"));
+    assert!(
+        warnings[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("theta_f = 0.1403 rad")
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
