@@ -2,15 +2,18 @@
 
 mod baseline_flags;
 mod cli;
+mod cli_layout;
 mod compare;
 mod compare_cli;
 mod dashboards;
 mod dynamics;
 mod dynamics_study;
+mod feature_row;
 mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod in_memory;
 mod installed;
 mod mcap_io;
 mod report;
@@ -19,4 +22,6 @@ mod signal;
 mod simulate;
 mod stiffness;
 mod support;
+mod sweep_faults;
 mod tolerance;
+mod warnings_once;
