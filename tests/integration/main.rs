@@ -11,6 +11,7 @@ mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod identity;
 mod mcap_io;
 mod report;
 mod report_browser;

@@ -15,3 +15,37 @@ pub fn reference_python(test: &str) -> Option<String> {
         Err(_) => panic!("CI is set but GEARCM_PYTHON is not: .ci/run must create the venv"),
     }
 }
+
+/// The eight files of the NREL/OpenEI "Gearbox Fault Diagnosis Data" set that the GFD tests
+/// read (healthy `h30hz*` and broken tooth `b30hz*` at loads 0, 30, 60 and 90 %; also on Kaggle
+/// as brjapon/gearbox-fault-diagnosis).
+pub const GFD_FILES: [&str; 8] = [
+    "h30hz0", "h30hz30", "h30hz60", "h30hz90", "b30hz0", "b30hz30", "b30hz60", "b30hz90",
+];
+
+/// The folder of the GFD files (`GEARCM_GFD_DIR`, set by `.ci/run`). `None` skips the calling
+/// test's GFD part outside CI; in CI an unset variable is a failure, and so is a folder without
+/// all eight files anywhere.
+pub fn gfd_dir(test: &str) -> Option<std::path::PathBuf> {
+    let Some(dir) = std::env::var_os("GEARCM_GFD_DIR") else {
+        if std::env::var_os("CI").is_some() {
+            panic!(
+                "{test}: CI is set but GEARCM_GFD_DIR is not: .ci/run must point it at the GFD files"
+            );
+        }
+        eprintln!(
+            "{test}: GEARCM_GFD_DIR is not set, the GFD part is skipped (set it to a folder with \
+             the GFD *.csv.gz files; CI sets it)"
+        );
+        return None;
+    };
+    let dir = std::path::PathBuf::from(dir);
+    for f in GFD_FILES {
+        assert!(
+            dir.join(format!("{f}.csv.gz")).is_file(),
+            "{test}: GEARCM_GFD_DIR={}: {f}.csv.gz is missing",
+            dir.display()
+        );
+    }
+    Some(dir)
+}
