@@ -5,7 +5,7 @@
 //! bundled sweep (`generate`: logs and `labels.parquet`), `features` over those logs,
 //! `baseline` from healthy feature tables and from the model (`--model`), `compare` (flag
 //! tables and analysis logs), `report`, `demo`, the stiffness commands of the README, the
-//! `study iso|shift|dynamics` tables, and the README's GFD commands. It then compares the
+//! `study iso` and `study shift` tables, and the README's GFD commands. It then compares the
 //! sha256 of every file written with [`REFERENCE`].
 //!
 //! All paths given to the binary are relative to the work directory, so the `file` columns,
@@ -17,7 +17,10 @@
 //! The two differences issue 11 allows do not appear here: the sweep-fault fix changes only
 //! sweeps with keys foreign to their fault kind or with `centre_radius_mm` (no bundled sweep
 //! has either), and the warning count is in stdout's `--json`, which is not hashed. The
-//! `study` tables are the commands' stdout without `--json`.
+//! `study iso` and `study shift` tables are the commands' stdout without `--json`. `study
+//! dynamics` is left out: issue 11 has it build its runs with `simulate`'s builder, whose mesh
+//! table has another size than the study's own chain had, so its table moves on purpose (the
+//! chapter `gearcm::validation::dynamics` holds its current output).
 //!
 //! GFD: `GEARCM_GFD_DIR` names a folder with the eight `*.csv.gz` files of the NREL/OpenEI
 //! "Gearbox Fault Diagnosis Data" set (healthy `h30hz{0,30,60,90}`, broken tooth
@@ -173,7 +176,6 @@ fn stages(gfd: bool) -> Vec<Stage> {
             &["study", "shift", "--gear", gear],
             "study/shift.md",
         ));
-        v.push(printed(&["study", "dynamics"], "study/dynamics.md"));
         if gfd {
             for f in GFD_FILES {
                 v.push(step(&[
@@ -612,7 +614,6 @@ const REFERENCE: &[(&str, &str)] = &[
     ("stiffness/cracked-revolution.parquet", "c81d14f0aec973759808c5684a473ec092cbf0e76c0ceb7d60bdb52b362d678c"),
     ("stiffness/relief-200nm.csv", "afbbacf4e15fb9994b1fa240fd9c3efb5074147306583e29ec8fd73dd7b1e009"),
     ("stiffness/shift-0.3.csv", "b15fc83303d46e72d3cb7a45aaffff6a42a4d9b89b97b5f04299cbc2cb7b56d0"),
-    ("study/dynamics.md", "4c0ee786034ed8bb20f3cfc2b7108bfab17a7503f45ebf9e81b846a6ea6099a9"),
     ("study/iso.md", "15a6aff64d2fa20e55ab6c8b3093134b6a701502f3ace8f1dabe4ae939c1d0b8"),
     ("study/shift.md", "5a90ca001cb0d12701ae177ac6e4db164dc2dde23697eda6155ce14ddbb03c13"),
     ("sweeps/crack-spall-spread/labels.parquet", "544d6e28c1afc2474c5fe6407dd608b32a5701fc31873c0c2fd517ab078e9dd6"),
