@@ -42,41 +42,34 @@ pub fn is_table(path: &Path) -> bool {
 pub fn judgeable(extracted: Extracted, baseline: &Baseline) -> (FeatureSet, Vec<(String, String)>) {
     let Extracted {
         mut rows,
-        files,
+        read,
         failed: f,
         ..
     } = extracted;
     let mut failed = Vec::new();
     // A log of another gear pair (by its metadata) is not judged against this baseline.
     if let Some(b) = &baseline.gear {
-        for summary in &files {
-            let teeth = (
-                summary["pinion_teeth"].as_u64(),
-                summary["gear_teeth"].as_u64(),
-            );
-            if let (Some(zp), Some(zg)) = teeth
-                && summary["rows"].as_u64() != Some(0)
-                && (zp, zg) != (u64::from(b.pinion_teeth), u64::from(b.gear_teeth))
-                && let Some(name) = summary["file"].as_str()
+        for log in &read {
+            if let Some((zp, zg)) = log.teeth
+                && log.rows != 0
+                && (zp, zg) != (b.pinion_teeth, b.gear_teeth)
             {
                 failed.push((
-                    name.to_string(),
+                    log.name.clone(),
                     format!(
                         "the log's gear pair has {zp}/{zg} teeth, the baseline's ({}) {}/{}",
                         b.name, b.pinion_teeth, b.gear_teeth
                     ),
                 ));
-                rows.retain(|r| r.file != name);
+                rows.retain(|r| r.file != log.name);
             }
         }
     }
     failed.extend(f);
-    for s in &files {
-        if s["rows"].as_u64() == Some(0)
-            && let Some(name) = s["file"].as_str()
-        {
+    for log in &read {
+        if log.rows == 0 {
             failed.push((
-                name.to_string(),
+                log.name.clone(),
                 "the log gave no full feature window (too short for --window-s?)".into(),
             ));
         }

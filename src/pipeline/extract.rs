@@ -182,6 +182,10 @@ pub struct ChannelPlot {
 /// What one log gave.
 #[derive(Debug, Clone)]
 pub struct LogFeatures {
+    /// The log's name (its `file` in the rows).
+    pub name: String,
+    /// Tooth counts (pinion, gear) the features were computed with, if known.
+    pub teeth: Option<(u32, u32)>,
     /// The rows, channel by channel in window order.
     pub rows: Vec<FeatureRow>,
     /// The last window of each channel.
@@ -191,6 +195,17 @@ pub struct LogFeatures {
     pub summary: serde_json::Value,
     /// Gaps and overlaps met (one line each).
     pub discontinuities: Vec<String>,
+}
+
+/// A log that was read: its name, the tooth counts its features used and its rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadLog {
+    /// The log's name.
+    pub name: String,
+    /// Tooth counts (pinion, gear), if known.
+    pub teeth: Option<(u32, u32)>,
+    /// Feature rows it gave.
+    pub rows: usize,
 }
 
 /// What a set of logs gave: rows sorted by (file, channel, window), plots, per-log summaries
@@ -203,6 +218,8 @@ pub struct Extracted {
     pub plots: Vec<ChannelPlot>,
     /// One summary per log that was read.
     pub files: Vec<serde_json::Value>,
+    /// Each log that was read: name, tooth counts and rows.
+    pub read: Vec<ReadLog>,
     /// Logs that failed: name and reason.
     pub failed: Vec<(String, String)>,
     /// Gaps and overlaps met, one line each.
@@ -216,6 +233,11 @@ impl Extracted {
         for (name, outcome) in names.iter().zip(outcomes) {
             match outcome {
                 Ok(o) => {
+                    all.read.push(ReadLog {
+                        name: o.name.clone(),
+                        teeth: o.teeth,
+                        rows: o.rows.len(),
+                    });
                     all.rows.extend(o.rows);
                     all.plots.extend(o.plots);
                     all.files.push(o.summary);
@@ -355,6 +377,8 @@ fn finish(
         .collect();
     let rows = channels.into_iter().flat_map(|c| c.rows).collect();
     LogFeatures {
+        name: file.to_string(),
+        teeth: kin_teeth(kin),
         rows,
         plots,
         summary,
