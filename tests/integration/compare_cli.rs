@@ -4,6 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use crate::support::json;
+
 fn gearcm() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gearcm"))
 }
@@ -20,16 +22,6 @@ fn tmp(name: &str) -> PathBuf {
 
 fn run(args: &[&str]) -> Output {
     gearcm().current_dir(root()).args(args).output().unwrap()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}\nstderr: {}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
 }
 
 fn s(p: &Path) -> &str {

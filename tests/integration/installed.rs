@@ -2,7 +2,9 @@
 //! any directory) and `gearcm datasets export`.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
+
+use crate::support::json;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -20,16 +22,6 @@ fn empty_dir(name: &str) -> PathBuf {
         dir.display()
     );
     dir
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}\nstderr: {}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
 }
 
 /// `gearcm demo` run by an installed binary from an empty directory outside the checkout

@@ -49,3 +49,15 @@ pub fn gfd_dir(test: &str) -> Option<std::path::PathBuf> {
     }
     Some(dir)
 }
+
+/// A command's stdout as the one JSON object `--json` promises; panics with stdout and stderr
+/// when it is not.
+pub fn json(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not one JSON object ({e}): {}\nstderr: {}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
