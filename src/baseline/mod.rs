@@ -10,7 +10,7 @@
 //!   deviation of Gaussian data);
 //! * the number of windows behind them.
 
-use crate::features::{Column as FeatureColumn, FeatureRow};
+use crate::features::{ColumnRole, ColumnSpec, FeatureRow, ValueKind, WindowFeatures};
 
 /// `1 / Phi^-1(3/4)`: makes the MAD a consistent estimator of a Gaussian standard deviation.
 pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
@@ -111,25 +111,13 @@ pub const BASELINE_SCHEMA_VERSION: u64 = 1;
 /// one value is added.
 pub const DEFAULT_MIN_WINDOWS: u64 = 10;
 
-/// Feature columns that are bookkeeping (counts, settings, frequencies that follow the speed)
-/// rather than condition indicators: they get no statistics.
-pub const NOT_FEATURES: &[&str] = &[
-    "window_start_s",
-    "window_start_utc_us",
-    "schema_version",
-    "samples_used",
-    "nonfinite_count",
-    "nonfinite_samples",
-    "welch_segments_used",
-    "welch_segments_skipped",
-    "tsa_revolutions",
-    "tsa_points_per_rev",
-    "tsa_revolutions_gear",
-    "tsa_points_per_rev_gear",
-    "envelope_band_low_hz",
-    "envelope_band_high_hz",
-    "load_nm",
-];
+/// Whether feature `name` gets baseline statistics: a [`ColumnRole::Measure`] column of the
+/// feature row, or a column the row does not define (a feature of another table). Counts,
+/// settings and identification ([`ColumnRole::Bookkeeping`], [`ColumnRole::Identification`])
+/// get none.
+pub fn has_statistics(name: &str) -> bool {
+    FeatureRow::column(name).is_none_or(|c| c.role == ColumnRole::Measure)
+}
 
 /// One window of one channel as the baseline and flag stages see it: identification and the
 /// feature values in the order of [`FeatureSet::names`] (NaN where missing).
@@ -162,40 +150,33 @@ pub struct FeatureSet {
 }
 
 impl FeatureSet {
-    /// The windows of extracted feature rows, in memory: the numeric columns of the feature
-    /// table other than the identification ones, in its order (what reading the table back
-    /// with `io::feature_table::read_feature_table` gives).
+    /// The windows of extracted feature rows, in memory: every column of
+    /// [`FeatureRow::schema`] that holds numbers and does not identify the window, in table
+    /// order (what reading the feature table back with `io::feature_table` gives).
     pub fn from_rows(rows: &[FeatureRow]) -> FeatureSet {
-        let mut names = vec!["nonfinite_samples".to_string()];
-        let numeric = |c: &FeatureColumn| match c {
-            FeatureColumn::Float(v) => Some(v.unwrap_or(f64::NAN)),
-            FeatureColumn::Count(n) => Some(*n as f64),
-            FeatureColumn::Text(_) => None,
-        };
-        if let Some(first) = rows.first() {
-            names.extend(
-                first
-                    .features
-                    .columns()
-                    .iter()
-                    .filter(|(_, c)| numeric(c).is_some())
-                    .map(|(n, _)| n.to_string()),
-            );
-        }
+        let in_set =
+            |c: &ColumnSpec| c.role != ColumnRole::Identification && c.kind != ValueKind::Text;
+        let keep: Vec<bool> = FeatureRow::schema().map(in_set).collect();
+        let names = FeatureRow::schema()
+            .filter(|c| in_set(c))
+            .map(|c| c.name.to_string())
+            .collect();
         let records = rows
             .iter()
-            .map(|r| {
-                let mut values = vec![r.features.nonfinite_count as f64];
-                values.extend(r.features.columns().iter().filter_map(|(_, c)| numeric(c)));
-                FeatureRecord {
-                    file: r.file.clone(),
-                    channel: r.channel.clone(),
-                    unit: r.unit.clone(),
-                    window_start_s: r.window_start_s,
-                    shaft_hz: r.features.shaft_frequency_hz.filter(|f| f.is_finite()),
-                    load_nm: r.load_nm.filter(|f| f.is_finite()),
-                    values,
-                }
+            .map(|r| FeatureRecord {
+                file: r.file.clone(),
+                channel: r.channel.clone(),
+                unit: r.unit.clone(),
+                window_start_s: r.window_start_s,
+                shaft_hz: r.features.shaft_frequency_hz.filter(|f| f.is_finite()),
+                load_nm: r.load_nm.filter(|f| f.is_finite()),
+                values: r
+                    .values()
+                    .iter()
+                    .zip(&keep)
+                    .filter(|(_, keep)| **keep)
+                    .filter_map(|((_, v), _)| v.as_f64())
+                    .collect(),
             })
             .collect();
         FeatureSet { names, records }
@@ -499,11 +480,12 @@ impl Baseline {
             let col = |name: &str| -> Vec<f64> {
                 recs.iter().map(|r| set.value(r, name)).collect::<Vec<_>>()
             };
+            let n = WindowFeatures::NAMES;
             let variances = ShaftVariances {
-                pinion_residual: median_of(col("residual_variance").into_iter()),
-                pinion_difference: median_of(col("difference_variance").into_iter()),
-                gear_residual: median_of(col("residual_variance_gear").into_iter()),
-                gear_difference: median_of(col("difference_variance_gear").into_iter()),
+                pinion_residual: median_of(col(n.residual_variance).into_iter()),
+                pinion_difference: median_of(col(n.difference_variance).into_iter()),
+                gear_residual: median_of(col(n.residual_variance_gear).into_iter()),
+                gear_difference: median_of(col(n.difference_variance_gear).into_iter()),
             };
             let speeds: Vec<f64> = recs.iter().filter_map(|r| r.shaft_hz).collect();
             let loads: Vec<f64> = recs.iter().filter_map(|r| r.load_nm).collect();
@@ -544,7 +526,7 @@ impl Baseline {
         let mut warnings = Vec::new();
         for (b, idx) in members.iter().enumerate() {
             for (c, name) in set.names.iter().enumerate() {
-                if NOT_FEATURES.contains(&name.as_str()) {
+                if !has_statistics(name) {
                     continue;
                 }
                 let values: Vec<f64> = idx.iter().map(|&i| set.records[i].values[c]).collect();
@@ -650,15 +632,35 @@ pub fn apply_star_metrics(set: &mut FeatureSet, variances: &[ShaftVariances]) {
         fm4_star: usize,
         gear: bool,
     }
+    let n = WindowFeatures::NAMES;
     let mut shafts = Vec::new();
-    for (suffix, gear) in [("", false), ("_gear", true)] {
+    for (na4, fm4, res, dif, na4_star, fm4_star, gear) in [
+        (
+            n.na4,
+            n.fm4,
+            n.residual_variance,
+            n.difference_variance,
+            n.na4_star,
+            n.fm4_star,
+            false,
+        ),
+        (
+            n.na4_gear,
+            n.fm4_gear,
+            n.residual_variance_gear,
+            n.difference_variance_gear,
+            n.na4_star_gear,
+            n.fm4_star_gear,
+            true,
+        ),
+    ] {
         shafts.push(Shaft {
-            na4: set.index(&format!("na4{suffix}")),
-            fm4: set.index(&format!("fm4{suffix}")),
-            res: set.index(&format!("residual_variance{suffix}")),
-            dif: set.index(&format!("difference_variance{suffix}")),
-            na4_star: set.ensure(&format!("na4_star{suffix}")),
-            fm4_star: set.ensure(&format!("fm4_star{suffix}")),
+            na4: set.index(na4),
+            fm4: set.index(fm4),
+            res: set.index(res),
+            dif: set.index(dif),
+            na4_star: set.ensure(na4_star),
+            fm4_star: set.ensure(fm4_star),
             gear,
         });
     }

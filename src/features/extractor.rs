@@ -1,250 +1,14 @@
-//! The per-window feature extractor and its feature-table row.
+//! The per-window feature extractor: one [`WindowFeatures`] row per window.
 
 use super::FeatureError;
 use super::kinematics::{Kinematics, SpeedSource, detect_fundamental, harmonic_sum};
+use super::row::WindowFeatures;
 use super::time::time_stats;
 use super::tsa::{
     KeysTable, MIN_POINTS_PER_REV, OrderSpec, ShaftMetrics, TsaWork, derived_pulse_times,
     shaft_metrics_with, tsa_into,
 };
 use crate::spectrum::{EnvelopeAnalyzer, EnvelopeSpectrum, FftPlans, Welch, WelchSpectrum};
-
-/// One value of a feature-table row.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Column {
-    /// A number, `None` where it cannot be computed (written as a null).
-    Float(Option<f64>),
-    /// A count.
-    Count(u64),
-    /// A label from a fixed set (documented on its field).
-    Text(&'static str),
-}
-
-impl From<Option<f64>> for Column {
-    fn from(v: Option<f64>) -> Self {
-        Column::Float(v)
-    }
-}
-impl From<u64> for Column {
-    fn from(v: u64) -> Self {
-        Column::Count(v)
-    }
-}
-impl From<&'static str> for Column {
-    fn from(v: &'static str) -> Self {
-        Column::Text(v)
-    }
-}
-
-macro_rules! feature_row {
-    ($( $(#[doc = $doc:literal])+ $name:ident : $ty:ty ),+ $(,)?) => {
-        /// The features of one window of one channel: one feature-table row (without the
-        /// `file`, `channel`, `unit`, `window_start_s` and `schema_version` columns, which the
-        /// I/O layer adds).
-        ///
-        /// Unsuffixed gear metrics (`fm0`, `ser_h1`, ...) are those of the pinion shaft (the
-        /// shaft whose speed is given); `_gear` ones those of the gear shaft. Frequencies are
-        /// in Hz, amplitudes in the unit of the channel, variances in its square. A value is
-        /// `None` where it cannot be computed: no finite sample, no speed, no tooth count, a
-        /// line above Nyquist or sidebands the Welch resolution cannot separate.
-        #[derive(Debug, Clone, PartialEq, Default)]
-        pub struct WindowFeatures {
-            $( $(#[doc = $doc])+ pub $name: $ty, )+
-        }
-
-        impl WindowFeatures {
-            /// Column names in the order [`WindowFeatures::columns`] returns them.
-            pub const COLUMN_NAMES: &'static [&'static str] = &[$(stringify!($name)),+];
-
-            /// `(column name, value)` pairs, one per field, in a fixed order.
-            pub fn columns(&self) -> Vec<(&'static str, Column)> {
-                vec![$((stringify!($name), Column::from(self.$name))),+]
-            }
-        }
-    };
-}
-
-feature_row! {
-    /// Finite samples used.
-    samples_used: u64,
-    /// NaN or infinite samples found and excluded.
-    nonfinite_count: u64,
-    /// Mean (units).
-    mean: Option<f64>,
-    /// Population standard deviation (units).
-    std: Option<f64>,
-    /// Root mean square (units).
-    rms: Option<f64>,
-    /// Square-root amplitude `(mean sqrt|x|)^2` (units).
-    sra: Option<f64>,
-    /// Peak-to-peak value (units).
-    ppv: Option<f64>,
-    /// Largest absolute value (units).
-    peak: Option<f64>,
-    /// Pearson kurtosis (3 for a Gaussian).
-    kurtosis: Option<f64>,
-    /// Peak over RMS.
-    crest_factor: Option<f64>,
-    /// Skewness.
-    skewness: Option<f64>,
-    /// RMS over mean absolute value.
-    shape_factor: Option<f64>,
-    /// Peak over mean absolute value.
-    impulse_factor: Option<f64>,
-    /// Peak over SRA.
-    clearance_factor: Option<f64>,
-    /// Welch segments averaged.
-    welch_segments_used: u64,
-    /// Welch segments skipped for non-finite samples.
-    welch_segments_skipped: u64,
-    /// How the speed was found: `constant`, `tacho`, `tacho_insufficient` (fewer than two
-    /// pulses in the window), `tacholess` (detected in the spectrum and matched to the mesh
-    /// through the tooth counts), `tacholess_orders` (detected without tooth counts: the
-    /// "shaft" is the strongest harmonic family and features are in its orders) or `none`.
-    speed_source: &'static str,
-    /// What `shaft_frequency_hz` is: `pinion_shaft`, `detected_line` or `none`.
-    order_basis: &'static str,
-    /// Pinion shaft frequency `f_p`, or the detected line (Hz).
-    shaft_frequency_hz: Option<f64>,
-    /// Gear shaft frequency `f_p z_p / z_g` (Hz).
-    gear_shaft_frequency_hz: Option<f64>,
-    /// Mesh frequency `z_p f_p` (Hz).
-    mesh_frequency_hz: Option<f64>,
-    /// Welch amplitude at the mesh frequency (units).
-    mesh_amplitude_h1: Option<f64>,
-    /// Welch amplitude at twice the mesh frequency (units).
-    mesh_amplitude_h2: Option<f64>,
-    /// Welch amplitude at three times the mesh frequency (units).
-    mesh_amplitude_h3: Option<f64>,
-    /// Measured (interpolated) frequency of the first mesh harmonic (Hz).
-    mesh_frequency_h1_hz: Option<f64>,
-    /// Measured frequency of the second mesh harmonic (Hz).
-    mesh_frequency_h2_hz: Option<f64>,
-    /// Measured frequency of the third mesh harmonic (Hz).
-    mesh_frequency_h3_hz: Option<f64>,
-    /// Welch amplitude at shaft order 1 (units).
-    shaft_amplitude_o1: Option<f64>,
-    /// Welch amplitude at shaft order 2 (units).
-    shaft_amplitude_o2: Option<f64>,
-    /// Welch amplitude at shaft order 3 (units).
-    shaft_amplitude_o3: Option<f64>,
-    /// Sideband energy ratio at the first mesh harmonic, pinion-shaft sidebands.
-    ser_h1: Option<f64>,
-    /// Sideband energy ratio at the second mesh harmonic, pinion-shaft sidebands.
-    ser_h2: Option<f64>,
-    /// Sideband energy ratio at the third mesh harmonic, pinion-shaft sidebands.
-    ser_h3: Option<f64>,
-    /// Sideband energy ratio at the first mesh harmonic, gear-shaft sidebands.
-    ser_gear_h1: Option<f64>,
-    /// Sideband energy ratio at the second mesh harmonic, gear-shaft sidebands.
-    ser_gear_h2: Option<f64>,
-    /// Sideband energy ratio at the third mesh harmonic, gear-shaft sidebands.
-    ser_gear_h3: Option<f64>,
-    /// Sideband index at mesh harmonic 1 on the pinion TSA (units).
-    sideband_index_h1: Option<f64>,
-    /// Sideband index at mesh harmonic 2 on the pinion TSA (units).
-    sideband_index_h2: Option<f64>,
-    /// Sideband index at mesh harmonic 3 on the pinion TSA (units).
-    sideband_index_h3: Option<f64>,
-    /// Sideband index at mesh harmonic 1 on the gear TSA (units).
-    sideband_index_gear_h1: Option<f64>,
-    /// Sideband index at mesh harmonic 2 on the gear TSA (units).
-    sideband_index_gear_h2: Option<f64>,
-    /// Sideband index at mesh harmonic 3 on the gear TSA (units).
-    sideband_index_gear_h3: Option<f64>,
-    /// Sideband level factor at mesh harmonic 1 on the pinion TSA.
-    sideband_level_factor_h1: Option<f64>,
-    /// Sideband level factor at mesh harmonic 2 on the pinion TSA.
-    sideband_level_factor_h2: Option<f64>,
-    /// Sideband level factor at mesh harmonic 3 on the pinion TSA.
-    sideband_level_factor_h3: Option<f64>,
-    /// Sideband level factor at mesh harmonic 1 on the gear TSA.
-    sideband_level_factor_gear_h1: Option<f64>,
-    /// Sideband level factor at mesh harmonic 2 on the gear TSA.
-    sideband_level_factor_gear_h2: Option<f64>,
-    /// Sideband level factor at mesh harmonic 3 on the gear TSA.
-    sideband_level_factor_gear_h3: Option<f64>,
-    /// Lower edge of the envelope band around the mesh frequency (Hz).
-    envelope_band_low_hz: Option<f64>,
-    /// Upper edge of the envelope band (Hz).
-    envelope_band_high_hz: Option<f64>,
-    /// Mean of the band envelope (units).
-    envelope_mean: Option<f64>,
-    /// Envelope-spectrum amplitude at pinion shaft order 1 (units).
-    envelope_amplitude_o1: Option<f64>,
-    /// Envelope-spectrum amplitude at pinion shaft order 2 (units).
-    envelope_amplitude_o2: Option<f64>,
-    /// Envelope-spectrum amplitude at pinion shaft order 3 (units).
-    envelope_amplitude_o3: Option<f64>,
-    /// Envelope-spectrum amplitude at gear shaft order 1 (units).
-    envelope_amplitude_gear_o1: Option<f64>,
-    /// Envelope-spectrum amplitude at gear shaft order 2 (units).
-    envelope_amplitude_gear_o2: Option<f64>,
-    /// Envelope-spectrum amplitude at gear shaft order 3 (units).
-    envelope_amplitude_gear_o3: Option<f64>,
-    /// Revolutions in the pinion TSA.
-    tsa_revolutions: u64,
-    /// Points per revolution of the pinion TSA.
-    tsa_points_per_rev: u64,
-    /// RMS of the pinion TSA (units).
-    tsa_rms: Option<f64>,
-    /// FM0 of the pinion TSA.
-    fm0: Option<f64>,
-    /// FM4: kurtosis of the pinion difference signal.
-    fm4: Option<f64>,
-    /// M6A of the pinion difference signal.
-    m6a: Option<f64>,
-    /// M8A of the pinion difference signal.
-    m8a: Option<f64>,
-    /// NA4: pinion residual fourth moment over the squared run-mean residual variance.
-    na4: Option<f64>,
-    /// NB4: the same on the pinion TSA's envelope around the mesh order.
-    nb4: Option<f64>,
-    /// NA4*: residual fourth moment over the squared baseline residual variance.
-    na4_star: Option<f64>,
-    /// FM4*: difference fourth moment over the squared baseline difference variance.
-    fm4_star: Option<f64>,
-    /// RMS(difference) / RMS(regular) of the pinion TSA.
-    energy_ratio: Option<f64>,
-    /// Variance of the pinion residual signal (units², for baselines).
-    residual_variance: Option<f64>,
-    /// Variance of the pinion difference signal (units², for baselines).
-    difference_variance: Option<f64>,
-    /// Revolutions in the gear TSA.
-    tsa_revolutions_gear: u64,
-    /// Points per revolution of the gear TSA.
-    tsa_points_per_rev_gear: u64,
-    /// RMS of the gear TSA (units).
-    tsa_rms_gear: Option<f64>,
-    /// FM0 of the gear TSA.
-    fm0_gear: Option<f64>,
-    /// FM4 of the gear TSA.
-    fm4_gear: Option<f64>,
-    /// M6A of the gear TSA.
-    m6a_gear: Option<f64>,
-    /// M8A of the gear TSA.
-    m8a_gear: Option<f64>,
-    /// NA4 of the gear TSA.
-    na4_gear: Option<f64>,
-    /// NB4 of the gear TSA.
-    nb4_gear: Option<f64>,
-    /// NA4* of the gear TSA.
-    na4_star_gear: Option<f64>,
-    /// FM4* of the gear TSA.
-    fm4_star_gear: Option<f64>,
-    /// Energy ratio of the gear TSA.
-    energy_ratio_gear: Option<f64>,
-    /// Variance of the gear residual signal (units²).
-    residual_variance_gear: Option<f64>,
-    /// Variance of the gear difference signal (units²).
-    difference_variance_gear: Option<f64>,
-    /// Reach of the pinion difference signal's strongest event into the neighbouring tooth
-    /// pitches ([`crate::features::event_spread`]): 0.28 to 0.33 for simulated root cracks,
-    /// 0.06 to 0.18 for spalls.
-    event_spread: Option<f64>,
-    /// The same on the gear shaft.
-    event_spread_gear: Option<f64>,
-}
 
 /// Settings of an [`Extractor`]; [`ExtractorConfig::for_window`] gives the defaults.
 #[derive(Debug, Clone, PartialEq)]
@@ -292,24 +56,6 @@ impl ExtractorConfig {
             max_tsa_points_per_rev: 1 << 16,
         }
     }
-}
-
-/// Healthy-baseline variances of one shaft's TSA signals (units²), for NA4* and FM4*.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ShaftBaseline {
-    /// Variance of the residual signal of the healthy gearbox.
-    pub residual_variance: f64,
-    /// Variance of the difference signal of the healthy gearbox.
-    pub difference_variance: f64,
-}
-
-/// Healthy-baseline variances of both shafts.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Baseline {
-    /// Pinion shaft.
-    pub pinion: Option<ShaftBaseline>,
-    /// Gear shaft.
-    pub gear: Option<ShaftBaseline>,
 }
 
 /// Running mean of a variance over the windows of a run, for NA4 and NB4.
@@ -372,7 +118,6 @@ pub struct Extractor {
     sample_rate_hz: f64,
     window_len: usize,
     config: ExtractorConfig,
-    baseline: Baseline,
     welch: Welch,
     spectrum: WelchSpectrum,
     envelope: EnvelopeAnalyzer,
@@ -473,7 +218,6 @@ impl Extractor {
             sample_rate_hz,
             window_len,
             config,
-            baseline: Baseline::default(),
             welch,
             spectrum: WelchSpectrum::default(),
             envelope,
@@ -487,12 +231,6 @@ impl Extractor {
             keys: KeysTable::default(),
             keys_ready: false,
         })
-    }
-
-    /// Sets the healthy-baseline variances used by NA4* and FM4*.
-    pub fn with_baseline(mut self, baseline: Baseline) -> Self {
-        self.baseline = baseline;
-        self
     }
 
     /// The settings.
@@ -694,10 +432,6 @@ impl Extractor {
             f.nb4 = m
                 .envelope
                 .and_then(|e| run.pinion_envelope.update(e.variance, e.m4));
-            if let Some(b) = self.baseline.pinion {
-                f.na4_star = star(m.residual.m4, b.residual_variance);
-                f.fm4_star = star(m.difference.m4, b.difference_variance);
-            }
             [
                 f.sideband_index_h1,
                 f.sideband_index_h2,
@@ -730,10 +464,6 @@ impl Extractor {
                 f.nb4_gear = m
                     .envelope
                     .and_then(|e| run.gear_envelope.update(e.variance, e.m4));
-                if let Some(b) = self.baseline.gear {
-                    f.na4_star_gear = star(m.residual.m4, b.residual_variance);
-                    f.fm4_star_gear = star(m.difference.m4, b.difference_variance);
-                }
                 [
                     f.sideband_index_gear_h1,
                     f.sideband_index_gear_h2,
@@ -878,10 +608,4 @@ impl Extractor {
         let m = shaft_metrics_with(&self.tsa_buf, &spec, &mut self.plans, &mut self.work);
         Some((used, m))
     }
-}
-
-/// `m4 / variance^2` for a baseline variance; `None` when it is not finite and positive.
-fn star(m4: f64, baseline_variance: f64) -> Option<f64> {
-    (baseline_variance.is_finite() && baseline_variance > 0.0 && m4.is_finite())
-        .then(|| m4 / (baseline_variance * baseline_variance))
 }

@@ -19,13 +19,14 @@ mod row;
 mod time;
 mod tsa;
 
-pub use extractor::{
-    Baseline, Column, Extractor, ExtractorConfig, Na4State, RunState, ShaftBaseline, WindowFeatures,
-};
+pub use extractor::{Extractor, ExtractorConfig, Na4State, RunState};
 pub use kinematics::{
     DetectedLine, Kinematics, MIN_LINE_PROMINENCE, MIN_TEETH, SpeedSource, detect_fundamental,
 };
-pub use row::{FEATURE_SCHEMA_VERSION, FeatureRow};
+pub use row::{
+    ColumnRole, ColumnSpec, FEATURE_SCHEMA_VERSION, FeatureRow, FeatureRowNames, FeatureValue,
+    ValueKind, WindowFeatureNames, WindowFeatures,
+};
 pub use time::{EvenMoments, TimeStats, even_moments, time_stats};
 pub use tsa::{
     GearSignals, MIN_POINTS_PER_REV, OrderSpec, ShaftMetrics, Tsa, derived_pulse_times,

@@ -18,42 +18,47 @@ use crate::baseline::{
     describe_speed,
 };
 
+use crate::features::{WindowFeatureNames, WindowFeatures};
+
 use super::diagnosis::{Diagnosis, diagnose_channel, diagnose_log};
 use super::{Level, Persistence, Thresholds};
+
+/// The feature names, from the row definition.
+const N: WindowFeatureNames = WindowFeatures::NAMES;
 
 /// Features judged against the baseline by default: the time-domain level and shape, the mesh
 /// harmonics, the sideband ratios and the TSA metrics of both shafts. Features that follow the
 /// speed (frequencies) or the run length (counts) are not judged.
 pub const MONITORED: &[&str] = &[
-    "rms",
-    "kurtosis",
-    "crest_factor",
-    "mesh_amplitude_h1",
-    "mesh_amplitude_h2",
-    "mesh_amplitude_h3",
-    "ser_h1",
-    "ser_h2",
-    "ser_h3",
-    "ser_gear_h1",
-    "ser_gear_h2",
-    "ser_gear_h3",
-    "fm0",
-    "fm4",
-    "na4",
-    "m6a",
-    "energy_ratio",
-    "envelope_amplitude_o1",
-    "fm0_gear",
-    "fm4_gear",
-    "na4_gear",
-    "m6a_gear",
-    "energy_ratio_gear",
-    "envelope_amplitude_gear_o1",
+    N.rms,
+    N.kurtosis,
+    N.crest_factor,
+    N.mesh_amplitude_h1,
+    N.mesh_amplitude_h2,
+    N.mesh_amplitude_h3,
+    N.ser_h1,
+    N.ser_h2,
+    N.ser_h3,
+    N.ser_gear_h1,
+    N.ser_gear_h2,
+    N.ser_gear_h3,
+    N.fm0,
+    N.fm4,
+    N.na4,
+    N.m6a,
+    N.energy_ratio,
+    N.envelope_amplitude_o1,
+    N.fm0_gear,
+    N.fm4_gear,
+    N.na4_gear,
+    N.m6a_gear,
+    N.energy_ratio_gear,
+    N.envelope_amplitude_gear_o1,
 ];
 
 /// Features the diagnosis reads by value (their healthy value says nothing about a fault's
 /// kind, so they are not judged against the baseline).
-pub const SHAPE_FEATURES: &[&str] = &["event_spread", "event_spread_gear"];
+pub const SHAPE_FEATURES: &[&str] = &[N.event_spread, N.event_spread_gear];
 
 /// Settings of a comparison.
 #[derive(Debug, Clone, PartialEq)]

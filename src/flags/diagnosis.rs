@@ -31,6 +31,7 @@
 use super::compare::{ChannelVerdict, FeatureDeviation, LogVerdict};
 use super::{CompareOptions, Level};
 use crate::baseline::Baseline;
+use crate::features::{WindowFeatureNames, WindowFeatures};
 
 /// Energy-ratio deviation over the largest local-fault deviation above which a pattern is read
 /// as a modification deviation: 18 to 40 for the relief and shift deviations of the labelled
@@ -171,17 +172,25 @@ fn sentence(d: &FeatureDeviation) -> String {
     )
 }
 
-const LOCAL_PINION: &[&str] = &["fm4", "na4", "na4_star", "m6a"];
-const LOCAL_GEAR: &[&str] = &["fm4_gear", "na4_gear", "na4_star_gear", "m6a_gear"];
-const SIDEBANDS_PINION: &[&str] = &["ser_h1", "ser_h2", "ser_h3"];
-const SIDEBANDS_GEAR: &[&str] = &["ser_gear_h1", "ser_gear_h2", "ser_gear_h3"];
+/// The feature names, from the row definition.
+const N: WindowFeatureNames = WindowFeatures::NAMES;
+
+/// Local-fault indicators of each shaft's synchronous average.
+const LOCAL_PINION: &[&str] = &[N.fm4, N.na4, N.na4_star, N.m6a];
+/// The same for the gear shaft.
+const LOCAL_GEAR: &[&str] = &[N.fm4_gear, N.na4_gear, N.na4_star_gear, N.m6a_gear];
+/// Sideband energy ratios at the pinion shaft spacing.
+const SIDEBANDS_PINION: &[&str] = &[N.ser_h1, N.ser_h2, N.ser_h3];
+/// Sideband energy ratios at the gear shaft spacing.
+const SIDEBANDS_GEAR: &[&str] = &[N.ser_gear_h1, N.ser_gear_h2, N.ser_gear_h3];
+/// Indicators of the mesh as a whole: its harmonics, the RMS, the crest factor and FM0.
 const MESH: &[&str] = &[
-    "mesh_amplitude_h1",
-    "mesh_amplitude_h2",
-    "mesh_amplitude_h3",
-    "rms",
-    "crest_factor",
-    "fm0",
+    N.mesh_amplitude_h1,
+    N.mesh_amplitude_h2,
+    N.mesh_amplitude_h3,
+    N.rms,
+    N.crest_factor,
+    N.fm0,
 ];
 
 /// The diagnosis of one channel.
@@ -229,10 +238,10 @@ pub fn diagnose_channel(
     let side_p = pos(max_of(t, SIDEBANDS_PINION));
     let side_g = pos(max_of(t, SIDEBANDS_GEAR));
     let local = local_p.max(local_g);
-    let er = pos(max_of(t, &["energy_ratio", "energy_ratio_gear"]));
+    let er = pos(max_of(t, &[N.energy_ratio, N.energy_ratio_gear]));
     let env = pos(max_of(
         t,
-        &["envelope_amplitude_o1", "envelope_amplitude_gear_o1"],
+        &[N.envelope_amplitude_o1, N.envelope_amplitude_gear_o1],
     ));
     let mesh = max_abs_of(t, MESH);
     let level = c.status.name();
@@ -275,9 +284,9 @@ pub fn diagnose_channel(
             )
         } else {
             let key = if pinion {
-                "event_spread"
+                N.event_spread
             } else {
-                "event_spread_gear"
+                N.event_spread_gear
             };
             match c.shape.get(key).copied().filter(|s| s.is_finite()) {
                 Some(s) if s < CRACK_SPREAD => {

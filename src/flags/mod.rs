@@ -15,8 +15,8 @@ pub mod compare;
 pub mod diagnosis;
 
 pub use compare::{
-    ChannelVerdict, CompareOptions, FeatureDeviation, LogVerdict, MONITORED, WindowVerdict,
-    compare, unanalysed_log,
+    ChannelVerdict, CompareOptions, FeatureDeviation, LogVerdict, MONITORED, SHAPE_FEATURES,
+    WindowVerdict, compare, unanalysed_log,
 };
 pub use diagnosis::{Diagnosis, Finding};
 

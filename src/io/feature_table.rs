@@ -4,98 +4,55 @@
 use std::path::Path;
 
 use crate::baseline::{FeatureRecord, FeatureSet};
-use crate::features::{
-    Column as FeatureColumn, FEATURE_SCHEMA_VERSION, FeatureRow, WindowFeatures,
-};
+use crate::features::{ColumnRole, FeatureRow, FeatureValue, ValueKind, WindowFeatures};
 
 use super::table::{Column, Table, TableError};
 
-/// Columns that identify a window rather than measure it.
-const ID_COLUMNS: &[&str] = &[
-    "file",
-    "channel",
-    "unit",
-    "window_start_s",
-    "window_start_utc_us",
-    "schema_version",
-    "label",
-    "load_nm",
-];
-
-/// The feature table of `rows`, as `gearcm features` writes it: identification columns, then
-/// [`WindowFeatures::columns`].
+/// The feature table of `rows`, as `gearcm features` writes it: one column per
+/// [`FeatureRow::schema`] entry, in that order (identification, then the features).
 pub fn table_from_rows(rows: &[FeatureRow]) -> Table {
+    let values: Vec<Vec<(&'static str, FeatureValue<'_>)>> =
+        rows.iter().map(FeatureRow::values).collect();
     let mut t = Table::default();
-    t.push(
-        "file",
-        Column::Str(rows.iter().map(|r| r.file.clone()).collect()),
-    );
-    t.push(
-        "channel",
-        Column::Str(rows.iter().map(|r| r.channel.clone()).collect()),
-    );
-    t.push(
-        "unit",
-        Column::Str(rows.iter().map(|r| r.unit.clone()).collect()),
-    );
-    t.push(
-        "window_start_s",
-        Column::F64(rows.iter().map(|r| r.window_start_s).collect()),
-    );
-    t.push(
-        "window_start_utc_us",
-        Column::OptI64(rows.iter().map(|r| r.window_start_utc_us).collect()),
-    );
-    t.push(
-        "load_nm",
-        Column::F64(rows.iter().map(|r| r.load_nm.unwrap_or(f64::NAN)).collect()),
-    );
-    t.push(
-        "label",
-        Column::Str(rows.iter().map(|r| r.label.clone()).collect()),
-    );
-    t.push(
-        "nonfinite_samples",
-        Column::U64(rows.iter().map(|r| r.features.nonfinite_count).collect()),
-    );
-    t.push(
-        "schema_version",
-        Column::U64(vec![FEATURE_SCHEMA_VERSION; rows.len()]),
-    );
-    let per_row: Vec<Vec<(&'static str, FeatureColumn)>> =
-        rows.iter().map(|r| r.features.columns()).collect();
-    for (c, name) in WindowFeatures::COLUMN_NAMES.iter().enumerate() {
-        let first = per_row.first().map(|r| r[c].1);
-        let column = match first {
-            Some(FeatureColumn::Count(_)) => Column::U64(
-                per_row
-                    .iter()
-                    .map(|r| match r[c].1 {
-                        FeatureColumn::Count(v) => v,
-                        _ => 0,
-                    })
-                    .collect(),
-            ),
-            Some(FeatureColumn::Text(_)) => Column::Str(
-                per_row
-                    .iter()
-                    .map(|r| match r[c].1 {
-                        FeatureColumn::Text(s) => s.to_string(),
-                        _ => String::new(),
-                    })
-                    .collect(),
-            ),
-            _ => Column::F64(
-                per_row
-                    .iter()
-                    .map(|r| match r[c].1 {
-                        FeatureColumn::Float(v) => v.unwrap_or(f64::NAN),
+    for (c, spec) in FeatureRow::schema().enumerate() {
+        let cells = values.iter().map(|v| v[c].1);
+        // Each value has its column's kind (both come from the row definition); the
+        // fallbacks of the matches below cannot be reached.
+        let column = match spec.kind {
+            ValueKind::Float => Column::F64(
+                cells
+                    .map(|v| match v {
+                        FeatureValue::Float(x) => x.unwrap_or(f64::NAN),
                         _ => f64::NAN,
                     })
                     .collect(),
             ),
+            ValueKind::Count => Column::U64(
+                cells
+                    .map(|v| match v {
+                        FeatureValue::Count(n) => n,
+                        _ => 0,
+                    })
+                    .collect(),
+            ),
+            ValueKind::Text => Column::Str(
+                cells
+                    .map(|v| match v {
+                        FeatureValue::Text(s) => s.to_string(),
+                        _ => String::new(),
+                    })
+                    .collect(),
+            ),
+            ValueKind::UtcMicros => Column::OptI64(
+                cells
+                    .map(|v| match v {
+                        FeatureValue::UtcMicros(t) => t,
+                        _ => None,
+                    })
+                    .collect(),
+            ),
         };
-        t.push(*name, column);
+        t.push(spec.name, column);
     }
     t
 }
@@ -107,7 +64,8 @@ pub fn is_feature_csv(path: &Path) -> bool {
         return false;
     };
     let Ok(h) = r.headers() else { return false };
-    ["file", "channel", "window_start_s"]
+    let n = FeatureRow::NAMES;
+    [n.file, n.channel, n.window_start_s]
         .iter()
         .all(|c| h.iter().any(|x| x == *c))
 }
@@ -188,16 +146,17 @@ pub fn table_to_set(
             _ => None,
         }
     };
-    let files = text("file")?;
-    let channels = text("channel")?;
-    let units = text("unit").unwrap_or_else(|_| vec![String::new(); files.len()]);
-    let starts = number("window_start_s").ok_or_else(|| missing("window_start_s"))?;
+    let n = FeatureRow::NAMES;
+    let files = text(n.file)?;
+    let channels = text(n.channel)?;
+    let units = text(n.unit).unwrap_or_else(|_| vec![String::new(); files.len()]);
+    let starts = number(n.window_start_s).ok_or_else(|| missing(n.window_start_s))?;
     if files.is_empty() {
         return Err(FeatureTableError::Empty {
             path: at.to_string(),
         });
     }
-    if let Some(v) = number("schema_version")
+    if let Some(v) = number(n.schema_version)
         && let Some(found) = v.iter().find(|x| **x != expected_schema as f64)
     {
         return Err(FeatureTableError::SchemaVersion {
@@ -206,12 +165,14 @@ pub fn table_to_set(
             expected: expected_schema,
         });
     }
-    let speeds = number("shaft_frequency_hz");
-    let loads = number("load_nm");
+    let speeds = number(WindowFeatures::NAMES.shaft_frequency_hz);
+    let loads = number(n.load_nm);
     let mut names = Vec::new();
     let mut cols = Vec::new();
     for (name, _) in &table.columns {
-        if ID_COLUMNS.contains(&name.as_str()) {
+        // Columns this gearcm does not write (another tool's, a later layout's) are features.
+        let role = FeatureRow::column(name).map(|c| c.role);
+        if role == Some(ColumnRole::Identification) {
             continue;
         }
         if let Some(v) = number(name) {

@@ -15,7 +15,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use gearcm::features::{Column, WindowFeatures};
+use gearcm::features::{FeatureValue, WindowFeatures};
 use gearcm::flags::Level;
 use gearcm::io::mcap::analysis::{
     self, AnalysisError, AnalysisWriter, DASHBOARD_CHANNELS, DASHBOARD_FEATURES, Dashboard, Shaft,
@@ -49,7 +49,7 @@ fn float_feature_names() -> Vec<&'static str> {
     WindowFeatures::default()
         .columns()
         .into_iter()
-        .filter(|(_, value)| matches!(value, Column::Float(_)))
+        .filter(|(_, value)| matches!(value, FeatureValue::Float(_)))
         .map(|(name, _)| name)
         .collect()
 }
@@ -251,7 +251,7 @@ fn dashboard_channels_are_the_sensors_of_the_bundled_scenarios() {
     // The features plotted are columns of the feature table (INTERFACE.md).
     for name in DASHBOARD_FEATURES {
         assert!(
-            WindowFeatures::COLUMN_NAMES.contains(&name),
+            WindowFeatures::COLUMNS.iter().any(|c| c.name == name),
             "{name} is not a feature column"
         );
     }

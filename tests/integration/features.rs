@@ -6,9 +6,10 @@
 //! `python3 tests/python/features_reference.py` (numpy 2.4.6, scipy 1.17.1, pinned in
 //! `tests/python/requirements.txt`).
 
+use gearcm::baseline::{FeatureSet, ShaftVariances, apply_star_metrics};
 use gearcm::features::{
-    Baseline, Column, Extractor, ExtractorConfig, FeatureError, Kinematics, Na4State, OrderSpec,
-    RunState, ShaftBaseline, SpeedSource, WindowFeatures, detect_fundamental, even_moments,
+    Extractor, ExtractorConfig, FeatureError, FeatureRow, FeatureValue, Kinematics, Na4State,
+    OrderSpec, RunState, SpeedSource, WindowFeatures, detect_fundamental, even_moments,
     gear_signals, shaft_metrics, time_stats, tsa,
 };
 use gearcm::spectrum::{EnvelopeAnalyzer, EnvelopeSpectrum, Welch, hann_peak};
@@ -337,14 +338,17 @@ fn full_set_matches_numpy_reimplementation() {
                 .unwrap_or_else(|| panic!("no column {key}"))
                 .1;
             match got {
-                Column::Float(v) => assert_rel(
+                FeatureValue::Float(v) => assert_rel(
                     some(v, key),
                     value.as_f64().unwrap(),
                     tolerance::FULL_VS_NUMPY,
                     &format!("window {i} {key}"),
                 ),
-                Column::Count(v) => assert_eq!(v, value.as_u64().unwrap(), "window {i} {key}"),
-                Column::Text(t) => panic!("{key} is text {t}"),
+                FeatureValue::Count(v) => {
+                    assert_eq!(v, value.as_u64().unwrap(), "window {i} {key}")
+                }
+                FeatureValue::Text(t) => panic!("{key} is text {t}"),
+                FeatureValue::UtcMicros(t) => panic!("{key} is a time {t:?}"),
             }
             compared += 1;
         }
@@ -765,16 +769,7 @@ fn extractor_gear_metrics_match_closed_forms() {
     let x = tones(fs, n, &parts);
     let var_res = (2.0 * s * s + c * c + b * b) / 2.0;
     let var_d = (c * c + b * b) / 2.0;
-    let baseline = Baseline {
-        pinion: Some(ShaftBaseline {
-            residual_variance: 2.0 * var_res,
-            difference_variance: var_d,
-        }),
-        gear: None,
-    };
-    let mut ex = Extractor::new(fs, n, ExtractorConfig::for_window(fs, n))
-        .unwrap()
-        .with_baseline(baseline);
+    let mut ex = Extractor::new(fs, n, ExtractorConfig::for_window(fs, n)).unwrap();
     let kin = Kinematics::new(
         Some(20),
         None,
@@ -837,11 +832,30 @@ fn extractor_gear_metrics_match_closed_forms() {
         tol,
         "sideband level factor",
     );
-    // One window: the run mean is this window's variance; the baseline is twice it, so
-    // NA4* = NA4 / 4. FM4* against the window's own difference variance is FM4.
+    // NA4* and FM4* need a baseline: the extractor leaves them out, the baseline stage forms
+    // them. One window: the run mean is this window's variance; a healthy residual variance of
+    // twice it gives NA4* = NA4 / 4. FM4* against the window's own difference variance is FM4.
+    assert_eq!((f.na4_star, f.fm4_star), (None, None));
+    let row = FeatureRow {
+        features: f.clone(),
+        ..FeatureRow::default()
+    };
+    let mut set = FeatureSet::from_rows(&[row]);
+    let healthy = ShaftVariances {
+        pinion_residual: Some(2.0 * var_res),
+        pinion_difference: Some(var_d),
+        ..ShaftVariances::default()
+    };
+    apply_star_metrics(&mut set, &[healthy]);
+    let n = WindowFeatures::NAMES;
     let na4 = some(f.na4, "na4");
-    assert_rel(some(f.na4_star, "na4*"), na4 / 4.0, tol, "na4*");
-    assert_rel(some(f.fm4_star, "fm4*"), some(f.fm4, "fm4"), tol, "fm4*");
+    let star = |name| set.value(&set.records[0], name);
+    assert_rel(star(n.na4_star), na4 / 4.0, tol, "na4*");
+    assert_rel(star(n.fm4_star), some(f.fm4, "fm4"), tol, "fm4*");
+    assert!(
+        star(n.na4_star_gear).is_nan(),
+        "no gear baseline: no gear NA4*"
+    );
     // Welch (segments of 4096, 2.5 Hz bins): all lines on bins, 8 bins apart.
     assert_rel(some(f.mesh_amplitude_h1, "A1"), am, tol, "mesh amplitude");
     assert_rel(
@@ -1131,13 +1145,14 @@ fn columns_cover_the_interface_feature_table() {
         "m8a",
         "energy_ratio",
     ];
-    let names = WindowFeatures::COLUMN_NAMES;
+    let names: Vec<&str> = WindowFeatures::COLUMNS.iter().map(|c| c.name).collect();
     for r in required {
         assert!(names.contains(&r), "missing column {r}");
     }
-    let cols = WindowFeatures::default().columns();
+    let default = WindowFeatures::default();
+    let cols = default.columns();
     assert_eq!(cols.len(), names.len());
-    for ((name, _), want) in cols.iter().zip(names) {
+    for ((name, _), want) in cols.iter().zip(&names) {
         assert_eq!(name, want);
     }
     let mut sorted = names.to_vec();
@@ -1152,10 +1167,10 @@ fn columns_cover_the_interface_feature_table() {
     };
     let cols = row.columns();
     let get = |k: &str| cols.iter().find(|(n, _)| *n == k).unwrap().1;
-    assert_eq!(get("rms"), Column::Float(Some(1.5)));
-    assert_eq!(get("speed_source"), Column::Text("tacho"));
-    assert_eq!(get("samples_used"), Column::Count(7));
-    assert_eq!(get("fm4"), Column::Float(None));
+    assert_eq!(get("rms"), FeatureValue::Float(Some(1.5)));
+    assert_eq!(get("speed_source"), FeatureValue::Text("tacho"));
+    assert_eq!(get("samples_used"), FeatureValue::Count(7));
+    assert_eq!(get("fm4"), FeatureValue::Float(None));
 }
 
 /// `sum a_i sin(2 pi f_i t + 0.4 i)` over `(f_i, a_i)` plus white Gaussian noise of `sigma`,
