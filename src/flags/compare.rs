@@ -83,7 +83,7 @@ impl Default for CompareOptions {
 
 /// One feature of one window against the baseline.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct FeatureDeviation {
+pub struct Deviation {
     /// Feature name.
     pub name: String,
     /// Value in the window (None: not computed).
@@ -106,7 +106,7 @@ pub struct WindowVerdict {
     /// Index of the baseline bin used (None: no matching bin).
     pub bin: Option<usize>,
     /// Deviation of each monitored feature (in the order of [`CompareOptions::monitored`]).
-    pub deviations: Vec<FeatureDeviation>,
+    pub deviations: Vec<Deviation>,
     /// `max |z|` (NaN: nothing judged).
     pub score: f64,
     /// Level of this window alone (None: not judged).
@@ -138,7 +138,7 @@ pub struct ChannelVerdict {
     pub score: f64,
     /// Median deviation of each monitored feature over the judged windows, with the median
     /// value and the baseline median (None: no window had it).
-    pub typical: Vec<FeatureDeviation>,
+    pub typical: Vec<Deviation>,
     /// Median over the run's windows of the shape features ([`SHAPE_FEATURES`]) the diagnosis
     /// reads as values, not as deviations.
     pub shape: std::collections::BTreeMap<String, f64>,
@@ -226,7 +226,7 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
                     {
                         score = z.abs();
                     }
-                    deviations.push(FeatureDeviation {
+                    deviations.push(Deviation {
                         name: name.clone(),
                         value,
                         median: s.median,
@@ -367,7 +367,7 @@ fn judge_channel(
     // Typical deviation per feature: medians over the judged windows.
     let mut typical = Vec::new();
     for name in &options.monitored {
-        let devs: Vec<&FeatureDeviation> = windows
+        let devs: Vec<&Deviation> = windows
             .iter()
             .flat_map(|w| w.deviations.iter().filter(|d| &d.name == name))
             .collect();
@@ -376,7 +376,7 @@ fn judge_channel(
         }
         let zs: Vec<f64> = devs.iter().filter_map(|d| d.z).collect();
         let vals: Vec<f64> = devs.iter().filter_map(|d| d.value).collect();
-        typical.push(FeatureDeviation {
+        typical.push(Deviation {
             name: name.clone(),
             value: median(&vals),
             median: median(&devs.iter().map(|d| d.median).collect::<Vec<_>>()).unwrap_or(f64::NAN),

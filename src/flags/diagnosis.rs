@@ -28,7 +28,7 @@
 //!
 //! Confidence figures are not given: the study reports the confusion table of these rules.
 
-use super::compare::{ChannelVerdict, FeatureDeviation, LogVerdict};
+use super::compare::{ChannelVerdict, Deviation, LogVerdict};
 use super::{CompareOptions, Level};
 use crate::baseline::Baseline;
 use crate::features::{WindowFeatureNames, WindowFeatures};
@@ -114,7 +114,7 @@ impl Diagnosis {
     }
 }
 
-fn z_of(typical: &[FeatureDeviation], name: &str) -> f64 {
+fn z_of(typical: &[Deviation], name: &str) -> f64 {
     typical
         .iter()
         .find(|d| d.name == name)
@@ -122,7 +122,7 @@ fn z_of(typical: &[FeatureDeviation], name: &str) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-fn max_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
+fn max_of(typical: &[Deviation], names: &[&str]) -> f64 {
     names
         .iter()
         .map(|n| z_of(typical, n))
@@ -130,7 +130,7 @@ fn max_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
         .fold(f64::NAN, f64::max)
 }
 
-fn max_abs_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
+fn max_abs_of(typical: &[Deviation], names: &[&str]) -> f64 {
     names
         .iter()
         .map(|n| z_of(typical, n).abs())
@@ -160,7 +160,7 @@ pub fn num(x: f64) -> String {
     }
 }
 
-fn sentence(d: &FeatureDeviation) -> String {
+fn sentence(d: &Deviation) -> String {
     let z = d.z.unwrap_or(f64::NAN);
     let verb = if z >= 0.0 { "rose" } else { "fell" };
     format!(
@@ -206,7 +206,7 @@ pub fn diagnose_channel(
         return Diagnosis::unanalysed(&format!("channel `{}`: {}", c.channel, c.notes.join("; ")));
     }
     let t = &c.typical;
-    let mut ranked: Vec<&FeatureDeviation> = t.iter().filter(|d| d.z.is_some()).collect();
+    let mut ranked: Vec<&Deviation> = t.iter().filter(|d| d.z.is_some()).collect();
     ranked.sort_by(|a, b| {
         b.z.unwrap_or(0.0)
             .abs()

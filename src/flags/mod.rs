@@ -15,7 +15,7 @@ pub mod compare;
 pub mod diagnosis;
 
 pub use compare::{
-    ChannelVerdict, CompareOptions, FeatureDeviation, LogVerdict, MONITORED, SHAPE_FEATURES,
+    ChannelVerdict, CompareOptions, Deviation, LogVerdict, MONITORED, SHAPE_FEATURES,
     WindowVerdict, compare, unanalysed_log,
 };
 pub use diagnosis::{Diagnosis, Finding};

@@ -14,7 +14,7 @@ use std::process::Command;
 use gearcm::io::atomic::{self, AtomicError, AtomicFile};
 use gearcm::io::mcap::schema::{self, PROTO_TEXT};
 use gearcm::io::mcap::{
-    self as log, Block, LogMetadata, LogReader, LogWriter, LogWriterOptions, McapError,
+    self as log, LogBlock, LogMetadata, LogReader, LogWriter, LogWriterOptions, McapError,
     VibrationBlock,
 };
 use prost::Message as _;
@@ -62,7 +62,7 @@ fn metadata() -> LogMetadata {
 }
 
 /// Every block of a log, in file order; panics on any error.
-fn all_blocks(reader: &LogReader) -> Vec<Block> {
+fn all_blocks(reader: &LogReader) -> Vec<LogBlock> {
     reader
         .blocks()
         .unwrap()

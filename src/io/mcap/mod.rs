@@ -47,7 +47,7 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 pub use analysis::{AnalysisError, AnalysisSummary, AnalysisWriter};
-pub use reader::{Block, Blocks, ChannelInfo, LogReader};
+pub use reader::{Blocks, ChannelInfo, LogBlock, LogReader};
 pub use schema::{SCHEMA_NAME, VibrationBlock};
 pub use writer::{ChannelHandle, ChannelSummary, LogSummary, LogWriter, LogWriterOptions};
 

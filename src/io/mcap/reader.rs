@@ -54,7 +54,7 @@ pub struct ChannelInfo {
 
 /// One block of samples of one channel, in the order of the file.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Block {
+pub struct LogBlock {
     /// Index of the channel in [`LogReader::channels`].
     pub channel: usize,
     /// Index of the first sample in its channel.
@@ -209,7 +209,7 @@ impl LogReader {
         &self.path
     }
 
-    /// The `gearcm.VibrationBlock` channels, sorted by topic. [`Block::channel`] indexes this.
+    /// The `gearcm.VibrationBlock` channels, sorted by topic. [`LogBlock::channel`] indexes this.
     pub fn channels(&self) -> &[ChannelInfo] {
         &self.channels
     }
@@ -289,7 +289,7 @@ pub struct Blocks {
     /// Per channel: the index the next block should start at.
     next_index: Vec<u64>,
     /// A block held back while its discontinuity is reported.
-    held: Option<Block>,
+    held: Option<LogBlock>,
     /// The last block read intact: (channel, first sample index).
     last_good: Option<(usize, u64)>,
     done: bool,
@@ -301,7 +301,7 @@ impl Blocks {
         self.offset
     }
 
-    fn fail(&mut self, error: McapError) -> Option<Result<Block, McapError>> {
+    fn fail(&mut self, error: McapError) -> Option<Result<LogBlock, McapError>> {
         self.done = true;
         Some(Err(error))
     }
@@ -317,7 +317,7 @@ impl Blocks {
 }
 
 impl Iterator for Blocks {
-    type Item = Result<Block, McapError>;
+    type Item = Result<LogBlock, McapError>;
 
     fn next(&mut self) -> Option<Self::Item> {
         if let Some(block) = self.held.take() {
@@ -419,7 +419,7 @@ impl Iterator for Blocks {
             let found_index = block.first_sample_index;
             self.next_index[channel] = found_index + block.samples.len() as u64;
             self.last_good = Some((channel, found_index));
-            let block = Block {
+            let block = LogBlock {
                 channel,
                 first_sample_index: found_index,
                 log_time_ns: header.log_time,
