@@ -2,6 +2,7 @@
 
 mod baseline_flags;
 mod cli;
+mod cli_layout;
 mod compare;
 mod compare_cli;
 mod dashboards;
@@ -12,6 +13,7 @@ mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod in_memory;
 mod mcap_io;
 mod report;
 mod report_browser;
@@ -19,4 +21,6 @@ mod signal;
 mod simulate;
 mod stiffness;
 mod support;
+mod sweep_faults;
 mod tolerance;
+mod warnings_once;
