@@ -13,6 +13,7 @@ mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod identity;
 mod in_memory;
 mod mcap_io;
 mod report;
