@@ -79,7 +79,7 @@ fn level_name(l: Option<Level>) -> String {
 }
 
 fn trend(c: &ChannelVerdict) -> Trend {
-    let mut ranked: Vec<&crate::flags::FeatureDeviation> =
+    let mut ranked: Vec<&crate::flags::Deviation> =
         c.typical.iter().filter(|d| d.z.is_some()).collect();
     ranked.sort_by(|a, b| {
         b.z.unwrap_or(0.0)
