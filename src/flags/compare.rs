@@ -18,42 +18,47 @@ use crate::baseline::{
     describe_speed,
 };
 
+use crate::features::{WindowFeatureNames, WindowFeatures};
+
 use super::diagnosis::{Diagnosis, diagnose_channel, diagnose_log};
 use super::{Level, Persistence, Thresholds};
+
+/// The feature names, from the row definition.
+const N: WindowFeatureNames = WindowFeatures::NAMES;
 
 /// Features judged against the baseline by default: the time-domain level and shape, the mesh
 /// harmonics, the sideband ratios and the TSA metrics of both shafts. Features that follow the
 /// speed (frequencies) or the run length (counts) are not judged.
 pub const MONITORED: &[&str] = &[
-    "rms",
-    "kurtosis",
-    "crest_factor",
-    "mesh_amplitude_h1",
-    "mesh_amplitude_h2",
-    "mesh_amplitude_h3",
-    "ser_h1",
-    "ser_h2",
-    "ser_h3",
-    "ser_gear_h1",
-    "ser_gear_h2",
-    "ser_gear_h3",
-    "fm0",
-    "fm4",
-    "na4",
-    "m6a",
-    "energy_ratio",
-    "envelope_amplitude_o1",
-    "fm0_gear",
-    "fm4_gear",
-    "na4_gear",
-    "m6a_gear",
-    "energy_ratio_gear",
-    "envelope_amplitude_gear_o1",
+    N.rms,
+    N.kurtosis,
+    N.crest_factor,
+    N.mesh_amplitude_h1,
+    N.mesh_amplitude_h2,
+    N.mesh_amplitude_h3,
+    N.ser_h1,
+    N.ser_h2,
+    N.ser_h3,
+    N.ser_gear_h1,
+    N.ser_gear_h2,
+    N.ser_gear_h3,
+    N.fm0,
+    N.fm4,
+    N.na4,
+    N.m6a,
+    N.energy_ratio,
+    N.envelope_amplitude_o1,
+    N.fm0_gear,
+    N.fm4_gear,
+    N.na4_gear,
+    N.m6a_gear,
+    N.energy_ratio_gear,
+    N.envelope_amplitude_gear_o1,
 ];
 
 /// Features the diagnosis reads by value (their healthy value says nothing about a fault's
 /// kind, so they are not judged against the baseline).
-pub const SHAPE_FEATURES: &[&str] = &["event_spread", "event_spread_gear"];
+pub const SHAPE_FEATURES: &[&str] = &[N.event_spread, N.event_spread_gear];
 
 /// Settings of a comparison.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,7 +83,7 @@ impl Default for CompareOptions {
 
 /// One feature of one window against the baseline.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct FeatureDeviation {
+pub struct Deviation {
     /// Feature name.
     pub name: String,
     /// Value in the window (None: not computed).
@@ -101,7 +106,7 @@ pub struct WindowVerdict {
     /// Index of the baseline bin used (None: no matching bin).
     pub bin: Option<usize>,
     /// Deviation of each monitored feature (in the order of [`CompareOptions::monitored`]).
-    pub deviations: Vec<FeatureDeviation>,
+    pub deviations: Vec<Deviation>,
     /// `max |z|` (NaN: nothing judged).
     pub score: f64,
     /// Level of this window alone (None: not judged).
@@ -133,7 +138,7 @@ pub struct ChannelVerdict {
     pub score: f64,
     /// Median deviation of each monitored feature over the judged windows, with the median
     /// value and the baseline median (None: no window had it).
-    pub typical: Vec<FeatureDeviation>,
+    pub typical: Vec<Deviation>,
     /// Median over the run's windows of the shape features ([`SHAPE_FEATURES`]) the diagnosis
     /// reads as values, not as deviations.
     pub shape: std::collections::BTreeMap<String, f64>,
@@ -221,7 +226,7 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
                     {
                         score = z.abs();
                     }
-                    deviations.push(FeatureDeviation {
+                    deviations.push(Deviation {
                         name: name.clone(),
                         value,
                         median: s.median,
@@ -362,7 +367,7 @@ fn judge_channel(
     // Typical deviation per feature: medians over the judged windows.
     let mut typical = Vec::new();
     for name in &options.monitored {
-        let devs: Vec<&FeatureDeviation> = windows
+        let devs: Vec<&Deviation> = windows
             .iter()
             .flat_map(|w| w.deviations.iter().filter(|d| &d.name == name))
             .collect();
@@ -371,7 +376,7 @@ fn judge_channel(
         }
         let zs: Vec<f64> = devs.iter().filter_map(|d| d.z).collect();
         let vals: Vec<f64> = devs.iter().filter_map(|d| d.value).collect();
-        typical.push(FeatureDeviation {
+        typical.push(Deviation {
             name: name.clone(),
             value: median(&vals),
             median: median(&devs.iter().map(|d| d.median).collect::<Vec<_>>()).unwrap_or(f64::NAN),
