@@ -1,107 +1,21 @@
-//! Baselines: robust statistics of each feature over healthy windows.
+//! Baselines: robust statistics of each feature over healthy windows, per channel and
+//! operating bin.
 //!
-//! For the values `x_1..x_n` of one feature (one channel, one operating bin), with NaN and
-//! infinite values excluded and counted:
-//!
-//! * median `m`, and the quantiles by linear interpolation between order statistics (type 7 of
-//!   Hyndman and Fan 1996, numpy's default);
-//! * median absolute deviation `MAD = median |x_i - m|` and its normal-consistent scale
-//!   `sigma = 1.4826 MAD` (1.4826 = 1 / Phi^-1(3/4), so that `sigma` estimates the standard
-//!   deviation of Gaussian data);
-//! * the number of windows behind them.
+//! - [`stats`]: the robust statistics of one feature ([`RobustStats`]: median, MAD, quantiles);
+//! - [`set`]: the windows of feature values the baseline is built from ([`FeatureSet`]);
+//! - [`star`]: NA4* and FM4* against the healthy TSA variances of a bin
+//!   ([`apply_star_metrics`]);
+//! - this module: [`Baseline::build`], the operating bins and their look-up.
 
-use crate::features::{ColumnRole, ColumnSpec, FeatureRow, ValueKind, WindowFeatures};
+mod set;
+mod star;
+mod stats;
 
-/// `1 / Phi^-1(3/4)`: makes the MAD a consistent estimator of a Gaussian standard deviation.
-pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
+pub use set::{FeatureRecord, FeatureSet};
+pub use star::{ShaftVariances, apply_star_metrics};
+pub use stats::{BaselineError, MAD_TO_SIGMA, RobustStats, quantile_sorted};
 
-/// Robust summary of one feature's healthy values.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct RobustStats {
-    /// Number of finite values used.
-    pub count: u64,
-    /// Number of NaN or infinite values excluded.
-    pub nonfinite: u64,
-    /// Median.
-    pub median: f64,
-    /// Median absolute deviation from the median.
-    pub mad: f64,
-    /// 5 % quantile.
-    pub q05: f64,
-    /// 95 % quantile.
-    pub q95: f64,
-    /// Smallest value.
-    pub min: f64,
-    /// Largest value.
-    pub max: f64,
-}
-
-/// Why robust statistics cannot be formed.
-#[derive(Debug, thiserror::Error, PartialEq)]
-pub enum BaselineError {
-    /// No finite value.
-    #[error(
-        "no finite value among {total} (all NaN or infinite): nothing to build a baseline from"
-    )]
-    Empty {
-        /// Values given.
-        total: usize,
-    },
-}
-
-/// Quantile `p` in `0..=1` of sorted finite values (linear interpolation, type 7).
-pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
-    let n = sorted.len();
-    if n == 1 {
-        return sorted[0];
-    }
-    let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-    let i = h.floor() as usize;
-    let f = h - i as f64;
-    if i + 1 >= n {
-        sorted[n - 1]
-    } else {
-        sorted[i] + f * (sorted[i + 1] - sorted[i])
-    }
-}
-
-impl RobustStats {
-    /// Robust statistics of `values` (NaN and infinite values are excluded and counted).
-    ///
-    /// ```
-    /// use gearcm::baseline::RobustStats;
-    /// let s = RobustStats::from_values(&[1.0, 2.0, 3.0, 4.0, 100.0, f64::NAN]).unwrap();
-    /// assert_eq!((s.median, s.mad, s.count, s.nonfinite), (3.0, 1.0, 5, 1));
-    /// assert!(RobustStats::from_values(&[f64::NAN]).is_err());
-    /// ```
-    pub fn from_values(values: &[f64]) -> Result<RobustStats, BaselineError> {
-        let mut finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-        if finite.is_empty() {
-            return Err(BaselineError::Empty {
-                total: values.len(),
-            });
-        }
-        finite.sort_by(f64::total_cmp);
-        let median = quantile_sorted(&finite, 0.5);
-        let mut dev: Vec<f64> = finite.iter().map(|v| (v - median).abs()).collect();
-        dev.sort_by(f64::total_cmp);
-        Ok(RobustStats {
-            count: finite.len() as u64,
-            nonfinite: (values.len() - finite.len()) as u64,
-            median,
-            mad: quantile_sorted(&dev, 0.5),
-            q05: quantile_sorted(&finite, 0.05),
-            q95: quantile_sorted(&finite, 0.95),
-            min: finite[0],
-            max: finite[finite.len() - 1],
-        })
-    }
-
-    /// Normal-consistent robust scale `1.4826 MAD`.
-    pub fn sigma(&self) -> f64 {
-        MAD_TO_SIGMA * self.mad
-    }
-}
+use crate::features::{ColumnRole, FeatureRow, WindowFeatures};
 
 /// Version of the baseline JSON layout; a baseline of another version is refused.
 pub const BASELINE_SCHEMA_VERSION: u64 = 1;
@@ -117,134 +31,6 @@ pub const DEFAULT_MIN_WINDOWS: u64 = 10;
 /// get none.
 pub fn has_statistics(name: &str) -> bool {
     FeatureRow::column(name).is_none_or(|c| c.role == ColumnRole::Measure)
-}
-
-/// One window of one channel as the baseline and flag stages see it: identification and the
-/// feature values in the order of [`FeatureSet::names`] (NaN where missing).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FeatureRecord {
-    /// Source file.
-    pub file: String,
-    /// Channel name.
-    pub channel: String,
-    /// Unit of the channel.
-    pub unit: String,
-    /// Window start on the run's time axis (s).
-    pub window_start_s: f64,
-    /// Pinion shaft (or detected line) frequency of the window (Hz), the speed coordinate of
-    /// the operating bin.
-    pub shaft_hz: Option<f64>,
-    /// Load of the window (N·m) where the log says, the load coordinate of the operating bin.
-    pub load_nm: Option<f64>,
-    /// Feature values, aligned with [`FeatureSet::names`].
-    pub values: Vec<f64>,
-}
-
-/// Windows of feature values with their column names.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct FeatureSet {
-    /// Feature names.
-    pub names: Vec<String>,
-    /// Windows.
-    pub records: Vec<FeatureRecord>,
-}
-
-impl FeatureSet {
-    /// The windows of extracted feature rows, in memory: every column of
-    /// [`FeatureRow::schema`] that holds numbers and does not identify the window, in table
-    /// order (what reading the feature table back with `io::feature_table` gives).
-    pub fn from_rows(rows: &[FeatureRow]) -> FeatureSet {
-        let in_set =
-            |c: &ColumnSpec| c.role != ColumnRole::Identification && c.kind != ValueKind::Text;
-        let keep: Vec<bool> = FeatureRow::schema().map(in_set).collect();
-        let names = FeatureRow::schema()
-            .filter(|c| in_set(c))
-            .map(|c| c.name.to_string())
-            .collect();
-        let records = rows
-            .iter()
-            .map(|r| FeatureRecord {
-                file: r.file.clone(),
-                channel: r.channel.clone(),
-                unit: r.unit.clone(),
-                window_start_s: r.window_start_s,
-                shaft_hz: r.features.shaft_frequency_hz.filter(|f| f.is_finite()),
-                load_nm: r.load_nm.filter(|f| f.is_finite()),
-                values: r
-                    .values()
-                    .iter()
-                    .zip(&keep)
-                    .filter(|(_, keep)| **keep)
-                    .filter_map(|((_, v), _)| v.as_f64())
-                    .collect(),
-            })
-            .collect();
-        FeatureSet { names, records }
-    }
-
-    /// Appends the windows of `more`, aligning the feature columns by name (a column one side
-    /// lacks is NaN there).
-    pub fn merge(&mut self, more: FeatureSet) {
-        if self.names.is_empty() && self.records.is_empty() {
-            *self = more;
-            return;
-        }
-        let idx: Vec<usize> = more.names.iter().map(|n| self.ensure(n)).collect();
-        let width = self.names.len();
-        for r in more.records {
-            let mut values = vec![f64::NAN; width];
-            for (k, v) in r.values.into_iter().enumerate() {
-                values[idx[k]] = v;
-            }
-            self.records.push(FeatureRecord { values, ..r });
-        }
-    }
-
-    /// Column index of feature `name`.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| n == name)
-    }
-
-    /// Value of feature `name` in `record` (NaN when the feature is absent).
-    pub fn value(&self, record: &FeatureRecord, name: &str) -> f64 {
-        self.index(name).map_or(f64::NAN, |i| record.values[i])
-    }
-
-    /// Adds a feature column (NaN everywhere) if it is absent and returns its index.
-    pub fn ensure(&mut self, name: &str) -> usize {
-        if let Some(i) = self.index(name) {
-            return i;
-        }
-        self.names.push(name.to_string());
-        for r in &mut self.records {
-            r.values.push(f64::NAN);
-        }
-        self.names.len() - 1
-    }
-
-    /// Windows grouped by (file, channel), each group in time order; groups in first-seen order.
-    pub fn runs(&self) -> Vec<Vec<usize>> {
-        let mut keys: Vec<(&str, &str)> = Vec::new();
-        let mut groups: Vec<Vec<usize>> = Vec::new();
-        for (i, r) in self.records.iter().enumerate() {
-            let key = (r.file.as_str(), r.channel.as_str());
-            match keys.iter().position(|k| *k == key) {
-                Some(g) => groups[g].push(i),
-                None => {
-                    keys.push(key);
-                    groups.push(vec![i]);
-                }
-            }
-        }
-        for g in &mut groups {
-            g.sort_by(|&a, &b| {
-                self.records[a]
-                    .window_start_s
-                    .total_cmp(&self.records[b].window_start_s)
-            });
-        }
-        groups
-    }
 }
 
 /// How a baseline was obtained.
@@ -276,20 +62,6 @@ pub struct GearIdentity {
     pub pinion_teeth: u32,
     /// Gear teeth.
     pub gear_teeth: u32,
-}
-
-/// Healthy TSA variances of one operating bin (units²), medians over its windows: what NA4*
-/// and FM4* divide by.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-pub struct ShaftVariances {
-    /// Pinion residual-signal variance.
-    pub pinion_residual: Option<f64>,
-    /// Pinion difference-signal variance.
-    pub pinion_difference: Option<f64>,
-    /// Gear residual-signal variance.
-    pub gear_residual: Option<f64>,
-    /// Gear difference-signal variance.
-    pub gear_difference: Option<f64>,
 }
 
 /// Statistics of one channel in one operating bin.
@@ -610,92 +382,5 @@ pub fn describe_speed(bin: &OperatingBin) -> String {
     match (bin.shaft_hz_median, bin.shaft_hz_range) {
         (Some(m), Some([lo, hi])) => format!("{m:.2} Hz shaft speed ({lo:.2} to {hi:.2} Hz)"),
         _ => "no speed".to_string(),
-    }
-}
-
-/// Fills the `na4_star`, `fm4_star`, `na4_star_gear` and `fm4_star_gear` columns of `set`
-/// against healthy variances, one [`ShaftVariances`] per record.
-///
-/// With the window's difference-signal variance `var_d` and kurtosis `FM4 = m4_d / var_d²`,
-/// `FM4* = m4_d / var_d,healthy² = FM4 (var_d / var_d,healthy)²`. NA4 of window `M` of a run is
-/// `m4_r / (mean_{j<=M} var_r,j)²` (the running mean of [`crate::features::Na4State`]), so
-/// `m4_r = NA4 · mean²` is recovered from the run's `residual_variance` column in time order and
-/// `NA4* = m4_r / var_r,healthy²` (Decker, Handschuh and Zakrajsek 1994: the healthy variance
-/// replaces the running mean). A missing input leaves NaN.
-pub fn apply_star_metrics(set: &mut FeatureSet, variances: &[ShaftVariances]) {
-    struct Shaft {
-        na4: Option<usize>,
-        fm4: Option<usize>,
-        res: Option<usize>,
-        dif: Option<usize>,
-        na4_star: usize,
-        fm4_star: usize,
-        gear: bool,
-    }
-    let n = WindowFeatures::NAMES;
-    let mut shafts = Vec::new();
-    for (na4, fm4, res, dif, na4_star, fm4_star, gear) in [
-        (
-            n.na4,
-            n.fm4,
-            n.residual_variance,
-            n.difference_variance,
-            n.na4_star,
-            n.fm4_star,
-            false,
-        ),
-        (
-            n.na4_gear,
-            n.fm4_gear,
-            n.residual_variance_gear,
-            n.difference_variance_gear,
-            n.na4_star_gear,
-            n.fm4_star_gear,
-            true,
-        ),
-    ] {
-        shafts.push(Shaft {
-            na4: set.index(na4),
-            fm4: set.index(fm4),
-            res: set.index(res),
-            dif: set.index(dif),
-            na4_star: set.ensure(na4_star),
-            fm4_star: set.ensure(fm4_star),
-            gear,
-        });
-    }
-    for run in set.runs() {
-        for s in &shafts {
-            let mut sum = 0.0;
-            let mut n = 0u64;
-            for &i in &run {
-                let v = &variances[i];
-                let (hr, hd) = if s.gear {
-                    (v.gear_residual, v.gear_difference)
-                } else {
-                    (v.pinion_residual, v.pinion_difference)
-                };
-                let r = &mut set.records[i];
-                let res = s.res.map_or(f64::NAN, |c| r.values[c]);
-                if res.is_finite() && res > 0.0 {
-                    sum += res;
-                    n += 1;
-                }
-                let na4 = s.na4.map_or(f64::NAN, |c| r.values[c]);
-                r.values[s.na4_star] = match hr {
-                    Some(h) if h > 0.0 && n > 0 && na4.is_finite() => {
-                        let mean = sum / n as f64;
-                        na4 * mean * mean / (h * h)
-                    }
-                    _ => f64::NAN,
-                };
-                let fm4 = s.fm4.map_or(f64::NAN, |c| r.values[c]);
-                let dif = s.dif.map_or(f64::NAN, |c| r.values[c]);
-                r.values[s.fm4_star] = match hd {
-                    Some(h) if h > 0.0 => fm4 * (dif / h).powi(2),
-                    _ => f64::NAN,
-                };
-            }
-        }
     }
 }
