@@ -118,8 +118,8 @@ pub fn read_feature_table(
     table_to_set(&table, &at, expected_schema)
 }
 
-/// Converts a table (see [`read_feature_table`]); `at` names it in errors.
-pub fn table_to_set(
+/// Converts a table read from a file (see [`read_feature_table`]); `at` names it in errors.
+fn table_to_set(
     table: &Table,
     at: &str,
     expected_schema: u64,
