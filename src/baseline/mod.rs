@@ -1,9 +1,9 @@
 //! Baselines: robust statistics of each feature over healthy windows, per channel and
 //! operating bin.
 //!
-//! - [`stats`]: the robust statistics of one feature ([`RobustStats`]: median, MAD, quantiles);
-//! - [`set`]: the windows of feature values the baseline is built from ([`FeatureSet`]);
-//! - [`star`]: NA4* and FM4* against the healthy TSA variances of a bin
+//! - `stats`: the robust statistics of one feature ([`RobustStats`]: median, MAD, quantiles);
+//! - `set`: the windows of feature values the baseline is built from ([`FeatureSet`]);
+//! - `star`: NA4* and FM4* against the healthy TSA variances of a bin
 //!   ([`apply_star_metrics`]);
 //! - this module: [`Baseline::build`], the operating bins and their look-up.
 

@@ -109,7 +109,8 @@ pub fn tsa_topic(channel: &str, shaft: Shaft) -> String {
 }
 
 /// The numeric columns of a feature-table row as `(name, value)` pairs, in the order of
-/// [`WindowFeatures::COLUMNS`], for [`AnalysisWriter::write_features`] (counts such as
+/// [`WindowFeatures::COLUMNS`], for
+/// [`AnalysisWriter::write_features`](super::AnalysisWriter::write_features) (counts such as
 /// `samples_used` and text columns are left out).
 pub fn float_columns(features: &WindowFeatures) -> Vec<(&'static str, Option<f64>)> {
     features
