@@ -8,7 +8,7 @@
 //!
 //! `io` (TOML configs, CSV, Parquet, MCAP) and `cli` sit at the edges. Everything inside the
 //! numeric modules is SI (m, kg, s, N, N/m, rad, Hz); configuration files use engineering units
-//! with a unit suffix on each key (`module_mm`, `speed_rpm`).
+//! with a unit suffix on each key (`module_mm`, `speed_rpm`); [`units`] converts between the two.
 
 pub mod baseline;
 pub mod cli;
@@ -20,6 +20,7 @@ pub mod report;
 pub mod signal;
 pub mod spectrum;
 pub mod stiffness;
+pub mod units;
 
 pub mod io;
 

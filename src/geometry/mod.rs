@@ -49,15 +49,7 @@ pub fn involute_inverse(value: f64) -> f64 {
     a
 }
 
-/// Degrees to radians.
-pub fn rad_from_deg(deg: f64) -> f64 {
-    deg * PI / 180.0
-}
-
-/// Radians to degrees.
-pub fn deg_from_rad(rad: f64) -> f64 {
-    rad * 180.0 / PI
-}
+pub use crate::units::{deg_from_rad, rad_from_deg};
 
 /// Isotropic elastic material and density of one gear.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -17,7 +17,8 @@ mod transfer;
 
 pub use generator::{Block, SignalGenerator};
 pub use noise::SensorNoise;
-pub use profile::{OperatingProfile, SpeedProfile, TorqueProfile, rad_per_s_from_rpm};
+pub use crate::units::rad_per_s_from_rpm;
+pub use profile::{OperatingProfile, SpeedProfile, TorqueProfile};
 pub use tacho::Tachometer;
 pub use transfer::{ForceMix, StructuralMode, TransferPath};
 

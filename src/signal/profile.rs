@@ -3,6 +3,7 @@
 use std::f64::consts::TAU;
 
 use super::SignalError;
+use crate::units::rad_per_s_from_rpm;
 use crate::dynamics::{Drive, DriveState};
 
 /// Pinion speed over time.
@@ -61,12 +62,6 @@ pub struct OperatingProfile {
     accel_rad_per_s2: f64,
     /// Ramp duration (s); 0 when constant.
     ramp_s: f64,
-}
-
-/// rad/s from rpm.
-#[inline]
-pub fn rad_per_s_from_rpm(speed_rpm: f64) -> f64 {
-    speed_rpm * TAU / 60.0
 }
 
 fn finite(name: &'static str, value: f64) -> Result<(), SignalError> {
