@@ -9,8 +9,8 @@ use serde::Deserialize;
 
 use crate::geometry::{
     Fault, FaultKind, GearSpec, LeadCrowning, Material, Member, PairSpec, Relief, RootModel,
-    rad_from_deg,
 };
+use crate::units::{m_from_mm, m_from_um, rad_from_deg};
 
 /// Why a configuration file cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -248,15 +248,15 @@ impl GearFile {
         }
         let relief = |r: Option<ReliefConfig>| {
             r.map(|r| Relief {
-                amount_m: r.amount_um * 1e-6,
-                length_m: r.length_mm * 1e-3,
+                amount_m: m_from_um(r.amount_um),
+                length_m: m_from_mm(r.length_mm),
                 order: r.order,
             })
         };
         let gear = |g: GearConfig| GearSpec {
             teeth: g.teeth,
             shift_coeff: g.shift_coeff,
-            bore_radius_m: g.bore_radius_mm * 1e-3,
+            bore_radius_m: m_from_mm(g.bore_radius_mm),
             material: Material {
                 youngs_modulus_pa: g.youngs_modulus_pa,
                 poisson_ratio: g.poisson_ratio,
@@ -267,8 +267,8 @@ impl GearFile {
             tip_relief: relief(g.relief),
             root_relief: relief(g.root_relief),
             lead: g.lead.map(|l| LeadCrowning {
-                amount_m: l.amount_um * 1e-6,
-                length_m: l.length_mm.map(|v| v * 1e-3),
+                amount_m: m_from_um(l.amount_um),
+                length_m: l.length_mm.map(m_from_mm),
                 order: l.order,
                 circular_arc: l.circular_arc,
             }),
@@ -312,16 +312,16 @@ impl GearFile {
             }
             let kind = match f.kind.as_str() {
                 "root_crack" => FaultKind::RootCrack {
-                    depth_m: need("depth_mm", f.depth_mm)? * 1e-3,
+                    depth_m: m_from_mm(need("depth_mm", f.depth_mm)?),
                     angle_rad: rad_from_deg(f.angle_deg.unwrap_or(45.0)),
                 },
                 "spall" => FaultKind::Spall {
-                    width_m: need("width_mm", f.width_mm)? * 1e-3,
-                    length_m: need("length_mm", f.length_mm)? * 1e-3,
-                    centre_radius_m: f.centre_radius_mm.map(|v| v * 1e-3),
+                    width_m: m_from_mm(need("width_mm", f.width_mm)?),
+                    length_m: m_from_mm(need("length_mm", f.length_mm)?),
+                    centre_radius_m: f.centre_radius_mm.map(m_from_mm),
                 },
                 "broken_tooth" => FaultKind::BrokenTooth {
-                    lost_height_m: need("lost_height_mm", f.lost_height_mm)? * 1e-3,
+                    lost_height_m: m_from_mm(need("lost_height_mm", f.lost_height_mm)?),
                 },
                 _ => FaultKind::MissingTooth,
             };
@@ -333,9 +333,9 @@ impl GearFile {
         }
         Ok(PairSpec {
             name: self.name,
-            module_m: self.pair.module_mm * 1e-3,
+            module_m: m_from_mm(self.pair.module_mm),
             pressure_angle_rad: rad_from_deg(self.pair.pressure_angle_deg),
-            face_width_m: self.pair.face_width_mm * 1e-3,
+            face_width_m: m_from_mm(self.pair.face_width_mm),
             addendum_coeff: self.pair.addendum_coeff,
             clearance_coeff: self.pair.clearance_coeff,
             cutter_tip_radius_coeff: self.pair.cutter_tip_radius_coeff,
