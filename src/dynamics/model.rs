@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, SMatrix, SymmetricEigen};
 
 use super::DynamicsError;
+use crate::units::{hz_from_rad_per_s, m_from_mm, rad_from_deg};
 
 /// Number of degrees of freedom: pinion and gear rotation, translation along the line of action
 /// (x) and across it (y) of each gear.
@@ -82,8 +83,8 @@ impl SpurPairParams {
         mesh_damping_ratio: f64,
         friction_coeff: f64,
     ) -> Self {
-        let alpha = 20f64.to_radians();
-        let module_m = 5e-3;
+        let alpha = rad_from_deg(20.0);
+        let module_m = m_from_mm(5.0);
         let pinion_base_radius_m = module_m * 22.0 * alpha.cos() / 2.0;
         Self {
             pinion_mass_kg: 3.08,
@@ -341,7 +342,7 @@ impl SpurPairModel {
                     friction_coeff: mu,
                     mesh_damping_ratio: p.mesh_damping_ratio,
                     growth_rate_per_s: eig.re,
-                    frequency_hz: eig.im.abs() / std::f64::consts::TAU,
+                    frequency_hz: hz_from_rad_per_s(eig.im.abs()),
                 });
             }
         }
@@ -363,7 +364,7 @@ pub fn natural_frequencies_hz(model: &SpurPairModel, k_mean_n_per_m: f64) -> Vec
     let mut freqs: Vec<f64> = eigen
         .eigenvalues
         .iter()
-        .map(|&lambda| lambda.max(0.0).sqrt() / std::f64::consts::TAU)
+        .map(|&lambda| hz_from_rad_per_s(lambda.max(0.0).sqrt()))
         .collect();
     freqs.sort_by(f64::total_cmp);
     freqs

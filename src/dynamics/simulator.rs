@@ -4,6 +4,7 @@ use super::DynamicsError;
 use super::excitation::{MeshExcitation, MeshState};
 use super::model::{DOF, SpurPairModel};
 use crate::stiffness::{MeshTable, TableRow};
+use crate::units::{hz_from_rad_per_s, rad_per_s_from_hz};
 
 /// The rigid-body reference motion and the load at one instant, supplied by an operating
 /// profile (`crate::signal::OperatingProfile` implements [`Drive`]).
@@ -692,7 +693,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         }
         let max_speed = drive.max_pinion_speed_rad_per_s().abs();
         let teeth = excitation.pinion_teeth().map_or(0.0, f64::from);
-        let mesh_hz_max = max_speed * teeth / std::f64::consts::TAU;
+        let mesh_hz_max = hz_from_rad_per_s(max_speed * teeth);
         if !mesh_hz_max.is_finite() {
             return Err(DynamicsError::NotFinite {
                 name: "top pinion speed",
@@ -712,7 +713,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let mesh_damping = model.mesh_damping_n_s_per_m(k_mean);
         let gear_ratio = p.pinion_base_radius_m / p.gear_base_radius_m;
         let j_eff = p.pinion_inertia_kg_m2 + p.gear_inertia_kg_m2 * gear_ratio * gear_ratio;
-        let omega_c = std::f64::consts::TAU * config.governor_bandwidth_hz;
+        let omega_c = rad_per_s_from_hz(config.governor_bandwidth_hz);
         let governor_k = j_eff * omega_c * omega_c;
         let governor_c = j_eff * 2.0 * config.governor_damping_ratio * omega_c;
         let mut extra_k = [0.0; DOF];
@@ -729,7 +730,7 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
             .last()
             .copied()
             .unwrap_or(0.0);
-        let omega_max = std::f64::consts::TAU * f_max;
+        let omega_max = rad_per_s_from_hz(f_max);
         let substeps = match config.substeps_override {
             Some(n) if n > 0 => n,
             Some(n) => {

@@ -50,6 +50,7 @@ pub fn involute_inverse(value: f64) -> f64 {
 }
 
 pub use crate::units::{deg_from_rad, rad_from_deg};
+use crate::units::{m_from_mm, mm_from_m};
 
 /// Isotropic elastic material and density of one gear.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -362,8 +363,8 @@ impl PairGeometry {
                         "{member} with {} teeth at shift {x} is undercut by the generating rack (no undercut needs shift >= {:.3}); the involute starts at {:.3} mm, above the base circle {:.3} mm, and the fillet is modelled as cut",
                         g.teeth,
                         profile.undercut_free_shift,
-                        profile.form_radius_m * 1e3,
-                        r_b * 1e3
+                        mm_from_m(profile.form_radius_m),
+                        mm_from_m(r_b)
                     ),
                 });
             }
@@ -372,7 +373,7 @@ impl PairGeometry {
             if tip_thickness <= 0.0 {
                 return Err(GeometryError::PointedTip {
                     member,
-                    thickness_mm: tip_thickness * 1e3,
+                    thickness_mm: mm_from_m(tip_thickness),
                     shift: x,
                 });
             }
@@ -381,8 +382,8 @@ impl PairGeometry {
                     code: "thin_tip",
                     message: format!(
                         "{member} tip thickness is {:.3} mm at shift {x}, below 0.25 m = {:.3} mm (a common hardened-gear limit); the tip may chip",
-                        tip_thickness * 1e3,
-                        0.25 * m * 1e3
+                        mm_from_m(tip_thickness),
+                        mm_from_m(0.25 * m)
                     ),
                 });
             }
@@ -392,7 +393,7 @@ impl PairGeometry {
                     code: "foundation_range",
                     message: format!(
                         "{member} root-to-bore ratio r_f/r_int = {h_fi:.3} (bore radius {:.2} mm) lies outside 1.4..7, where Sainsot's fillet-foundation coefficients were fitted",
-                        g.bore_radius_m * 1e3
+                        mm_from_m(g.bore_radius_m)
                     ),
                 });
             }
@@ -465,7 +466,7 @@ impl PairGeometry {
                     mate,
                     detail: format!(
                         "circle cuts the line of action {:.3} mm beyond the {member}'s base tangent point, where no involute exists (contact ratio {:.3} by the formula alone)",
-                        -roll * 1e3,
+                        -mm_from_m(roll),
                         (s_end - s_start) / p_b
                     ),
                 });
@@ -476,8 +477,8 @@ impl PairGeometry {
                     mate,
                     detail: format!(
                         "meets the {member} flank at radius {:.3} mm, below where its involute starts ({:.3} mm)",
-                        contact_radius * 1e3,
-                        form * 1e3
+                        mm_from_m(contact_radius),
+                        mm_from_m(form)
                     ),
                 });
             }
@@ -553,8 +554,8 @@ impl PairGeometry {
                     if !(depth_m > 0.0 && depth_m < limit) {
                         return Err(bad(format!(
                             "crack depth {:.3} mm is outside 0..{:.3} mm, the depth at which a crack at {:.1} deg would cut the whole root section",
-                            depth_m * 1e3,
-                            limit * 1e3,
+                            mm_from_m(depth_m),
+                            mm_from_m(limit),
                             deg_from_rad(angle_rad)
                         )));
                     }
@@ -571,14 +572,14 @@ impl PairGeometry {
                     if !(width_m > 0.0 && width_m <= self.spec.face_width_m) {
                         return Err(bad(format!(
                             "spall width {:.3} mm must lie in 0..face width {:.3} mm",
-                            width_m * 1e3,
-                            self.spec.face_width_m * 1e3
+                            mm_from_m(width_m),
+                            mm_from_m(self.spec.face_width_m)
                         )));
                     }
                     if length_m <= 0.0 {
                         return Err(bad(format!(
                             "spall length {:.3} mm must be positive",
-                            length_m * 1e3
+                            mm_from_m(length_m)
                         )));
                     }
                 }
@@ -587,8 +588,8 @@ impl PairGeometry {
                     if !(lost_height_m > 0.0 && lost_height_m <= height) {
                         return Err(bad(format!(
                             "lost height {:.3} mm must lie in 0..tooth height {:.3} mm",
-                            lost_height_m * 1e3,
-                            height * 1e3
+                            mm_from_m(lost_height_m),
+                            mm_from_m(height)
                         )));
                     }
                 }
@@ -648,7 +649,7 @@ fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
     };
     range(
         "module_mm",
-        spec.module_m * 1e3,
+        mm_from_m(spec.module_m),
         spec.module_m > 0.0,
         "expected a positive module",
     )?;
@@ -661,7 +662,7 @@ fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
     )?;
     range(
         "face_width_mm",
-        spec.face_width_m * 1e3,
+        mm_from_m(spec.face_width_m),
         spec.face_width_m > 0.0,
         "expected a positive face width",
     )?;
@@ -711,11 +712,11 @@ fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
             * (g.teeth as f64 / 2.0 - (spec.addendum_coeff + spec.clearance_coeff - g.shift_coeff));
         range(
             &p("bore_radius_mm"),
-            g.bore_radius_m * 1e3,
+            mm_from_m(g.bore_radius_m),
             g.bore_radius_m > 0.0 && g.bore_radius_m < 0.95 * r_f,
             &format!(
                 "expected a positive bore radius below 95 % of the root radius {:.3} mm",
-                r_f * 1e3
+                mm_from_m(r_f)
             ),
         )?;
         range(
@@ -781,8 +782,8 @@ fn check_mass(
             member,
             what: format!(
                 "inertia {inertia:.4e} kg m^2 cannot belong to a {mass:.4} kg body between the bore ({:.2} mm) and the tip circle ({:.2} mm): it must lie in {lo:.4e}..{hi:.4e} kg m^2",
-                bore_m * 1e3,
-                tip_m * 1e3
+                mm_from_m(bore_m),
+                mm_from_m(tip_m)
             ),
         });
     }
@@ -805,7 +806,7 @@ pub mod examples {
         GearSpec {
             teeth,
             shift_coeff: shift,
-            bore_radius_m: bore_mm * 1e-3,
+            bore_radius_m: m_from_mm(bore_mm),
             material: Material {
                 youngs_modulus_pa: 2.06e11,
                 poisson_ratio: 0.3,
@@ -829,7 +830,7 @@ pub mod examples {
         x2: f64,
         addendum_coeff: f64,
     ) -> PairSpec {
-        let m = module_mm * 1e-3;
+        let m = m_from_mm(module_mm);
         // Bore radii at 40 % of the root radius keep r_f/r_int = 2.5, inside Sainsot's range.
         // Bore radii at a third of the root radius (r_f/r_int = 3, inside Sainsot's range): solid
         // bodies, as ISO 6336's C_R = 1 assumes.
@@ -841,7 +842,7 @@ pub mod examples {
             ),
             module_m: m,
             pressure_angle_rad: rad_from_deg(20.0),
-            face_width_m: face_width_mm * 1e-3,
+            face_width_m: m_from_mm(face_width_mm),
             addendum_coeff,
             clearance_coeff: 0.25,
             cutter_tip_radius_coeff: None,

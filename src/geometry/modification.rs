@@ -8,6 +8,7 @@
 use std::fmt;
 
 use super::GeometryError;
+use crate::units::{mm_from_m, um_from_m};
 
 /// Which gear of the pair.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -66,12 +67,12 @@ impl Relief {
             expected: expected.into(),
         };
         if !(self.amount_m >= 0.0 && self.amount_m < 1e-3) {
-            return Err(bad("amount_um", self.amount_m * 1e6, "expected 0..1000 um"));
+            return Err(bad("amount_um", um_from_m(self.amount_m), "expected 0..1000 um"));
         }
         if !(self.length_m > 0.0) {
             return Err(bad(
                 "length_mm",
-                self.length_m * 1e3,
+                mm_from_m(self.length_m),
                 "expected a positive length",
             ));
         }
@@ -127,17 +128,17 @@ impl LeadCrowning {
             expected: expected.into(),
         };
         if !(self.amount_m >= 0.0 && self.amount_m < 1e-3) {
-            return Err(bad("amount_um", self.amount_m * 1e6, "expected 0..1000 um"));
+            return Err(bad("amount_um", um_from_m(self.amount_m), "expected 0..1000 um"));
         }
         if let Some(l) = self.length_m
             && !(l > 0.0 && l <= face_width_m / 2.0)
         {
             return Err(bad(
                 "length_mm",
-                l * 1e3,
+                mm_from_m(l),
                 &format!(
                     "expected 0..half the face width ({:.3} mm)",
-                    face_width_m * 500.0
+                    mm_from_m(face_width_m / 2.0)
                 ),
             ));
         }

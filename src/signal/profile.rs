@@ -1,9 +1,7 @@
 //! Operating profiles: pinion speed (constant or ramp) and load torque (constant or fluctuating).
 
-use std::f64::consts::TAU;
-
 use super::SignalError;
-use crate::units::rad_per_s_from_rpm;
+use crate::units::{rad_per_s_from_hz, rad_per_s_from_rpm};
 use crate::dynamics::{Drive, DriveState};
 
 /// Pinion speed over time.
@@ -181,7 +179,7 @@ impl OperatingProfile {
                 mean_nm,
                 amplitude_nm,
                 frequency_hz,
-            } => mean_nm + amplitude_nm * (TAU * frequency_hz * time_s).sin(),
+            } => mean_nm + amplitude_nm * (rad_per_s_from_hz(frequency_hz) * time_s).sin(),
         }
     }
 }

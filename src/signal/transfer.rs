@@ -1,9 +1,8 @@
 //! The structural path from bearing forces to housing acceleration.
 
-use std::f64::consts::TAU;
-
 use super::SignalError;
 use crate::dynamics::Sample;
+use crate::units::rad_per_s_from_hz;
 
 /// One structural resonance of the housing seen from the sensor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,7 +137,7 @@ impl TransferPath {
                     value: mode.modal_mass_kg,
                 });
             }
-            let w = TAU * mode.frequency_hz;
+            let w = rad_per_s_from_hz(mode.frequency_hz);
             let k = w / (w * t / 2.0).tan();
             let z = mode.damping_ratio;
             let a0 = k * k + 2.0 * z * w * k + w * w;
@@ -179,10 +178,10 @@ impl TransferPath {
     /// Magnitude of the analogue accelerance at `frequency_hz` (m/s^2 per N), the design target:
     /// `|sum_j (j omega)^2 / (m_j (omega_j^2 - omega^2 + 2 j zeta_j omega_j omega))|`.
     pub fn analogue_magnitude(&self, frequency_hz: f64) -> f64 {
-        let w = TAU * frequency_hz;
+        let w = rad_per_s_from_hz(frequency_hz);
         let (mut re, mut im) = (0.0, 0.0);
         for mode in &self.modes {
-            let wj = TAU * mode.frequency_hz;
+            let wj = rad_per_s_from_hz(mode.frequency_hz);
             let (dr, di) = (wj * wj - w * w, 2.0 * mode.damping_ratio * wj * w);
             let scale = -w * w / (mode.modal_mass_kg * (dr * dr + di * di));
             re += scale * dr;

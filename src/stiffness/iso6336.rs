@@ -12,7 +12,8 @@
 //!
 //! Values are per unit face width: times the face width in mm they give N/um, times 1e6 N/m.
 
-use crate::geometry::{PairGeometry, PairSpec, deg_from_rad};
+use crate::geometry::{PairGeometry, PairSpec};
+use crate::units::{deg_from_rad, mm_from_m, n_per_m_from_n_per_um};
 
 /// ISO 6336-1 Method B stiffness of a spur pair.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -55,11 +56,11 @@ pub fn method_b_for(spec: &PairSpec, contact_ratio: f64) -> IsoStiffness {
     let e_factor = 2.0 * e1 * e2 / (e1 + e2) / 206e9;
     let c_single = c_th * 0.8 * 1.0 * c_b * e_factor;
     let c_mesh = c_single * (0.75 * contact_ratio + 0.25);
-    let b_mm = spec.face_width_m * 1e3;
+    let b_mm = mm_from_m(spec.face_width_m);
     IsoStiffness {
         c_th_n_per_mm_um: c_th,
         c_b,
-        single_n_per_m: c_single * b_mm * 1e6,
-        mesh_n_per_m: c_mesh * b_mm * 1e6,
+        single_n_per_m: n_per_m_from_n_per_um(c_single * b_mm),
+        mesh_n_per_m: n_per_m_from_n_per_um(c_mesh * b_mm),
     }
 }

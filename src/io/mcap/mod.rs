@@ -52,6 +52,7 @@ pub use schema::{SCHEMA_NAME, VibrationBlock};
 pub use writer::{ChannelHandle, ChannelSummary, LogSummary, LogWriter, LogWriterOptions};
 
 use crate::io::atomic::{AtomicError, AtomicFile};
+use crate::units::ns_from_s;
 
 /// Smallest number of samples in one message, from the public interface.
 pub const MIN_BLOCK_LEN: usize = 1024;
@@ -100,7 +101,7 @@ pub fn sample_time_ns(sample_index: u64, sample_rate_hz: f64) -> u64 {
         let ns = (2 * numerator + rate) / (2 * rate);
         u64::try_from(ns).unwrap_or(u64::MAX)
     } else {
-        (sample_index as f64 / sample_rate_hz * 1e9).round() as u64
+        ns_from_s(sample_index as f64 / sample_rate_hz).round() as u64
     }
 }
 
