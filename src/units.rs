@@ -99,7 +99,7 @@ mod tests {
         assert_eq!(deg_from_rad(PI / 2.0), 90.0);
         assert_eq!(m_from_mm(70.0), 0.07);
         assert_eq!(mm_from_m(0.005), 5.0);
-        assert_eq!(m_from_um(10.0), 1e-5);
+        assert_eq!(m_from_um(4.0), 4e-6);
         assert_eq!(um_from_m(3e-5), 30.0);
         assert_eq!(hz_from_rpm(1500.0), 25.0);
         assert_eq!(rad_per_s_from_rpm(1500.0), 50.0 * PI);

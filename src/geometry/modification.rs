@@ -67,7 +67,11 @@ impl Relief {
             expected: expected.into(),
         };
         if !(self.amount_m >= 0.0 && self.amount_m < 1e-3) {
-            return Err(bad("amount_um", um_from_m(self.amount_m), "expected 0..1000 um"));
+            return Err(bad(
+                "amount_um",
+                um_from_m(self.amount_m),
+                "expected 0..1000 um",
+            ));
         }
         if !(self.length_m > 0.0) {
             return Err(bad(
@@ -128,7 +132,11 @@ impl LeadCrowning {
             expected: expected.into(),
         };
         if !(self.amount_m >= 0.0 && self.amount_m < 1e-3) {
-            return Err(bad("amount_um", um_from_m(self.amount_m), "expected 0..1000 um"));
+            return Err(bad(
+                "amount_um",
+                um_from_m(self.amount_m),
+                "expected 0..1000 um",
+            ));
         }
         if let Some(l) = self.length_m
             && !(l > 0.0 && l <= face_width_m / 2.0)

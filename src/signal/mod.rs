@@ -15,9 +15,9 @@ mod profile;
 mod tacho;
 mod transfer;
 
+pub use crate::units::rad_per_s_from_rpm;
 pub use generator::{Block, SignalGenerator};
 pub use noise::SensorNoise;
-pub use crate::units::rad_per_s_from_rpm;
 pub use profile::{OperatingProfile, SpeedProfile, TorqueProfile};
 pub use tacho::Tachometer;
 pub use transfer::{ForceMix, StructuralMode, TransferPath};

@@ -1,8 +1,8 @@
 //! Operating profiles: pinion speed (constant or ramp) and load torque (constant or fluctuating).
 
 use super::SignalError;
-use crate::units::{rad_per_s_from_hz, rad_per_s_from_rpm};
 use crate::dynamics::{Drive, DriveState};
+use crate::units::{rad_per_s_from_hz, rad_per_s_from_rpm};
 
 /// Pinion speed over time.
 #[derive(Debug, Clone, Copy, PartialEq)]
