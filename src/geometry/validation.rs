@@ -1,0 +1,242 @@
+//! Validation of a pair: the ranges of the spec, the mass and inertia against the geometry,
+//! and the faults against the teeth they sit on.
+
+use std::f64::consts::PI;
+
+use super::pair::cutter_tip_radius_coeff;
+use super::{FaultKind, GeometryError, Member, PairGeometry, PairSpec, Warning, deg_from_rad, profile};
+use crate::units::mm_from_m;
+
+pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
+    let range = |name: &str, value: f64, ok: bool, expected: &str| {
+        if ok && value.is_finite() {
+            Ok(())
+        } else {
+            Err(GeometryError::OutOfRange {
+                name: name.to_string(),
+                value,
+                expected: expected.to_string(),
+            })
+        }
+    };
+    range(
+        "module_mm",
+        mm_from_m(spec.module_m),
+        spec.module_m > 0.0,
+        "expected a positive module",
+    )?;
+    let alpha_deg = deg_from_rad(spec.pressure_angle_rad);
+    range(
+        "pressure_angle_deg",
+        alpha_deg,
+        (10.0..=35.0).contains(&alpha_deg),
+        "expected 10..35 degrees",
+    )?;
+    range(
+        "face_width_mm",
+        mm_from_m(spec.face_width_m),
+        spec.face_width_m > 0.0,
+        "expected a positive face width",
+    )?;
+    range(
+        "addendum_coeff",
+        spec.addendum_coeff,
+        (0.5..=1.5).contains(&spec.addendum_coeff),
+        "expected 0.5..1.5",
+    )?;
+    range(
+        "clearance_coeff",
+        spec.clearance_coeff,
+        (0.1..=0.5).contains(&spec.clearance_coeff),
+        "expected 0.1..0.5",
+    )?;
+    let rho = cutter_tip_radius_coeff(spec);
+    let full_round = profile::full_round_tip_radius_coeff(
+        spec.pressure_angle_rad,
+        spec.addendum_coeff + spec.clearance_coeff,
+    );
+    range(
+        "cutter_tip_radius_coeff",
+        rho,
+        rho >= 0.0
+            && rho <= full_round + 1e-12
+            && rho <= spec.clearance_coeff / (1.0 - spec.pressure_angle_rad.sin()) + 1e-12,
+        &format!(
+            "expected 0..{:.4} (the rack tip radius must fit both the clearance and the tooth)",
+            full_round.min(spec.clearance_coeff / (1.0 - spec.pressure_angle_rad.sin()))
+        ),
+    )?;
+    for (member, g) in [(Member::Pinion, &spec.pinion), (Member::Gear, &spec.gear)] {
+        let p = |key: &str| format!("{member}.{key}");
+        range(
+            &p("teeth"),
+            g.teeth as f64,
+            (6..=1000).contains(&g.teeth),
+            "expected 6..1000 teeth",
+        )?;
+        range(
+            &p("shift_coeff"),
+            g.shift_coeff,
+            (-1.0..=1.5).contains(&g.shift_coeff),
+            "expected -1.0..1.5 (beyond that the tooth is pointed or cut away)",
+        )?;
+        let r_f = spec.module_m
+            * (g.teeth as f64 / 2.0 - (spec.addendum_coeff + spec.clearance_coeff - g.shift_coeff));
+        range(
+            &p("bore_radius_mm"),
+            mm_from_m(g.bore_radius_m),
+            g.bore_radius_m > 0.0 && g.bore_radius_m < 0.95 * r_f,
+            &format!(
+                "expected a positive bore radius below 95 % of the root radius {:.3} mm",
+                mm_from_m(r_f)
+            ),
+        )?;
+        range(
+            &p("youngs_modulus_pa"),
+            g.material.youngs_modulus_pa,
+            g.material.youngs_modulus_pa > 1e9,
+            "expected a Young's modulus above 1 GPa",
+        )?;
+        range(
+            &p("poisson_ratio"),
+            g.material.poisson_ratio,
+            (0.0..0.5).contains(&g.material.poisson_ratio),
+            "expected 0..0.5",
+        )?;
+        range(
+            &p("density_kg_per_m3"),
+            g.material.density_kg_per_m3,
+            g.material.density_kg_per_m3 > 0.0,
+            "expected a positive density",
+        )?;
+        for (key, relief) in [
+            ("tip_relief", &g.tip_relief),
+            ("root_relief", &g.root_relief),
+        ] {
+            if let Some(r) = relief {
+                r.validate(&p(key))?;
+            }
+        }
+        if let Some(lead) = &g.lead {
+            lead.validate(&p("lead"), spec.face_width_m)?;
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn check_mass(
+    member: Member,
+    mass: f64,
+    inertia: f64,
+    geo_mass: f64,
+    bore_m: f64,
+    tip_m: f64,
+    warnings: &mut Vec<Warning>,
+) -> Result<(), GeometryError> {
+    if !(mass > 0.0 && inertia > 0.0) {
+        return Err(GeometryError::InconsistentMass {
+            member,
+            what: format!("mass {mass} kg and inertia {inertia} kg m^2 must be positive"),
+        });
+    }
+    if mass > 1.02 * geo_mass {
+        return Err(GeometryError::InconsistentMass {
+            member,
+            what: format!(
+                "mass {mass:.4} kg exceeds {geo_mass:.4} kg, the mass of a solid body of this geometry and density: check mass_kg, density or bore_radius_mm"
+            ),
+        });
+    }
+    // All mass lies between the bore and the tip circle, so m r_bore^2 <= I <= m r_a^2.
+    let (lo, hi) = (mass * bore_m * bore_m, mass * tip_m * tip_m);
+    if inertia < lo || inertia > hi {
+        return Err(GeometryError::InconsistentMass {
+            member,
+            what: format!(
+                "inertia {inertia:.4e} kg m^2 cannot belong to a {mass:.4} kg body between the bore ({:.2} mm) and the tip circle ({:.2} mm): it must lie in {lo:.4e}..{hi:.4e} kg m^2",
+                mm_from_m(bore_m),
+                mm_from_m(tip_m)
+            ),
+        });
+    }
+    if mass < 0.3 * geo_mass {
+        warnings.push(Warning {
+            code: "light_body",
+            message: format!(
+                "{member} mass {mass:.4} kg is below 30 % of the solid body's {geo_mass:.4} kg: a webbed or spoked body, check mass_kg"
+            ),
+        });
+    }
+    Ok(())
+}
+
+impl PairGeometry {
+    /// Checks each fault against the geometry: the tooth exists, a crack is shallower than the
+    /// root section, a spall fits the face and a broken tooth the tooth height.
+    pub(super) fn validate_faults(&self) -> Result<(), GeometryError> {
+        for (index, fault) in self.spec.faults.iter().enumerate() {
+            let geo = self.member(fault.member);
+            let bad = |what: String| GeometryError::BadFault {
+                index,
+                kind: fault.kind.name(),
+                what,
+            };
+            if fault.tooth >= geo.teeth {
+                return Err(bad(format!(
+                    "tooth {} does not exist on the {} (teeth 0..{})",
+                    fault.tooth,
+                    fault.member,
+                    geo.teeth - 1
+                )));
+            }
+            match fault.kind {
+                FaultKind::RootCrack { depth_m, angle_rad } => {
+                    let limit = geo.profile.crack_depth_limit_m(angle_rad);
+                    if !(depth_m > 0.0 && depth_m < limit) {
+                        return Err(bad(format!(
+                            "crack depth {:.3} mm is outside 0..{:.3} mm, the depth at which a crack at {:.1} deg would cut the whole root section",
+                            mm_from_m(depth_m),
+                            mm_from_m(limit),
+                            deg_from_rad(angle_rad)
+                        )));
+                    }
+                    if !(angle_rad > 0.0 && angle_rad < PI / 2.0) {
+                        return Err(bad(format!(
+                            "crack angle {:.1} deg must lie between 0 and 90 deg from the tooth centreline",
+                            deg_from_rad(angle_rad)
+                        )));
+                    }
+                }
+                FaultKind::Spall {
+                    width_m, length_m, ..
+                } => {
+                    if !(width_m > 0.0 && width_m <= self.spec.face_width_m) {
+                        return Err(bad(format!(
+                            "spall width {:.3} mm must lie in 0..face width {:.3} mm",
+                            mm_from_m(width_m),
+                            mm_from_m(self.spec.face_width_m)
+                        )));
+                    }
+                    if length_m <= 0.0 {
+                        return Err(bad(format!(
+                            "spall length {:.3} mm must be positive",
+                            mm_from_m(length_m)
+                        )));
+                    }
+                }
+                FaultKind::BrokenTooth { lost_height_m } => {
+                    let height = geo.tip_radius_m - geo.root_radius_m;
+                    if !(lost_height_m > 0.0 && lost_height_m <= height) {
+                        return Err(bad(format!(
+                            "lost height {:.3} mm must lie in 0..tooth height {:.3} mm",
+                            mm_from_m(lost_height_m),
+                            mm_from_m(height)
+                        )));
+                    }
+                }
+                FaultKind::MissingTooth => {}
+            }
+        }
+        Ok(())
+    }
+}
