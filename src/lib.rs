@@ -9,6 +9,7 @@
 //! `io` (TOML configs, CSV, Parquet, MCAP) and `cli` sit at the edges. Everything inside the
 //! numeric modules is SI (m, kg, s, N, N/m, rad, Hz); configuration files use engineering units
 //! with a unit suffix on each key (`module_mm`, `speed_rpm`); [`units`] converts between the two.
+//! [`range`] holds the input checks (finite, positive, within a range) the numeric stages share.
 
 pub mod baseline;
 pub mod cli;
@@ -16,6 +17,7 @@ pub mod dynamics;
 pub mod features;
 pub mod flags;
 pub mod geometry;
+pub mod range;
 pub mod report;
 pub mod signal;
 pub mod spectrum;

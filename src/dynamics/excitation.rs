@@ -11,6 +11,7 @@
 //! the same trait.
 
 use super::DynamicsError;
+use crate::range::{finite, positive, within};
 
 /// The largest number of tooth pairs that can be in contact at once (contact ratio below 3).
 pub const MAX_CONTACTS: usize = 3;
@@ -131,15 +132,6 @@ impl<T: MeshExcitation + ?Sized> MeshExcitation for &T {
     }
 }
 
-/// Checks that a stiffness is finite and positive.
-fn check_stiffness(name: &'static str, value: f64) -> Result<(), DynamicsError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(DynamicsError::NonPositive { name, value })
-    }
-}
-
 /// A mesh of constant stiffness and zero static transmission error, with one contact point
 /// fixed at a given roll position (friction direction fixed by where it sits relative to the
 /// pitch point).
@@ -159,7 +151,7 @@ impl ConstantMesh {
     /// assert!(ConstantMesh::new(-1.0).is_err());
     /// ```
     pub fn new(stiffness_n_per_m: f64) -> Result<Self, DynamicsError> {
-        check_stiffness("mesh stiffness", stiffness_n_per_m)?;
+        positive("mesh stiffness", stiffness_n_per_m)?;
         Ok(Self {
             stiffness_n_per_m,
             contact_roll_m: None,
@@ -232,28 +224,17 @@ impl RectangularMesh {
         pinion_base_radius_m: f64,
         start_roll_m: f64,
     ) -> Result<Self, DynamicsError> {
-        if pinion_teeth == 0 {
-            return Err(DynamicsError::NonPositive {
-                name: "pinion tooth count",
-                value: 0.0,
-            });
-        }
-        if !(contact_ratio > 1.0 && contact_ratio < 2.0) {
-            return Err(DynamicsError::OutOfRange {
-                name: "contact ratio of the rectangular mesh",
-                value: contact_ratio,
-                expected: "strictly between 1 and 2",
-            });
-        }
-        check_stiffness("single-contact stiffness", single_n_per_m)?;
-        check_stiffness("double-contact stiffness", double_n_per_m)?;
-        check_stiffness("pinion base radius", pinion_base_radius_m)?;
-        if !start_roll_m.is_finite() {
-            return Err(DynamicsError::NotFinite {
-                name: "start of contact roll position",
-                value: start_roll_m,
-            });
-        }
+        positive("pinion tooth count", f64::from(pinion_teeth))?;
+        within(
+            "contact ratio of the rectangular mesh",
+            contact_ratio,
+            contact_ratio > 1.0 && contact_ratio < 2.0,
+            "strictly between 1 and 2",
+        )?;
+        positive("single-contact stiffness", single_n_per_m)?;
+        positive("double-contact stiffness", double_n_per_m)?;
+        positive("pinion base radius", pinion_base_radius_m)?;
+        finite("start of contact roll position", start_roll_m)?;
         Ok(Self {
             pinion_teeth,
             contact_ratio,
@@ -334,15 +315,14 @@ impl<F: Fn(f64) -> MeshState> ClosureMesh<F> {
     /// A mesh that returns `function(theta_p_rad)`, with mean stiffness `mean_n_per_m` and
     /// largest stiffness `max_n_per_m` (N/m, both positive, max not below mean).
     pub fn new(function: F, mean_n_per_m: f64, max_n_per_m: f64) -> Result<Self, DynamicsError> {
-        check_stiffness("mean mesh stiffness", mean_n_per_m)?;
-        check_stiffness("largest mesh stiffness", max_n_per_m)?;
-        if max_n_per_m < mean_n_per_m {
-            return Err(DynamicsError::OutOfRange {
-                name: "largest mesh stiffness",
-                value: max_n_per_m,
-                expected: "not below the mean mesh stiffness",
-            });
-        }
+        positive("mean mesh stiffness", mean_n_per_m)?;
+        positive("largest mesh stiffness", max_n_per_m)?;
+        within(
+            "largest mesh stiffness",
+            max_n_per_m,
+            max_n_per_m >= mean_n_per_m,
+            "not below the mean mesh stiffness",
+        )?;
         Ok(Self {
             function,
             mean_n_per_m,

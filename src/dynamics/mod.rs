@@ -114,43 +114,15 @@ pub use simulator::{
 pub use stats::{DteAccumulator, DteStatistics};
 pub use te::{GeometricErrors, WithGeometricErrors};
 
+use crate::range::RangeError;
+
 /// What can be wrong with the inputs of the dynamic model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DynamicsError {
-    /// A quantity that must be positive is zero or negative.
-    #[error("{name} is {value}: it must be positive")]
-    NonPositive {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A quantity that must not be negative is negative.
-    #[error("{name} is {value}: it must not be negative (a negative value feeds energy in)")]
-    Negative {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A quantity is NaN or infinite.
-    #[error("{name} is {value}: it must be a finite number")]
-    NotFinite {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A quantity lies outside its range.
-    #[error("{name} is {value}: it must be {expected}")]
-    OutOfRange {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-        /// The allowed range.
-        expected: &'static str,
-    },
+    /// An input outside the values it may take (not finite, not positive, negative, or out of
+    /// its range).
+    #[error(transparent)]
+    Range(#[from] RangeError),
     /// The sample rate does not resolve the mesh frequency.
     #[error(
         "sample rate {sample_rate_hz} Hz is not above twice the mesh frequency {mesh_frequency_hz} Hz at top speed: raise the sample rate or lower the speed"

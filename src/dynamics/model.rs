@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, SMatrix, SymmetricEigen};
 
 use super::DynamicsError;
+use crate::range::{non_negative, positive, within};
 use crate::units::{hz_from_rad_per_s, m_from_mm, rad_from_deg};
 
 /// Number of degrees of freedom: pinion and gear rotation, translation along the line of action
@@ -115,26 +116,6 @@ pub struct SpurPairModel {
     line_of_action_length_m: f64,
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), DynamicsError> {
-    if !value.is_finite() {
-        Err(DynamicsError::NotFinite { name, value })
-    } else if value <= 0.0 {
-        Err(DynamicsError::NonPositive { name, value })
-    } else {
-        Ok(())
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<(), DynamicsError> {
-    if !value.is_finite() {
-        Err(DynamicsError::NotFinite { name, value })
-    } else if value < 0.0 {
-        Err(DynamicsError::Negative { name, value })
-    } else {
-        Ok(())
-    }
-}
-
 impl SpurPairModel {
     /// Validates `params` and builds the model.
     ///
@@ -177,13 +158,12 @@ impl SpurPairModel {
         non_negative("mesh damping ratio", params.mesh_damping_ratio)?;
         non_negative("friction coefficient", params.friction_coeff)?;
         positive("pitch point roll position", params.pitch_point_roll_m)?;
-        if params.friction_coeff >= 1.0 {
-            return Err(DynamicsError::OutOfRange {
-                name: "friction coefficient",
-                value: params.friction_coeff,
-                expected: "below 1 (lubricated steel flanks run at 0.03 to 0.1)",
-            });
-        }
+        within(
+            "friction coefficient",
+            params.friction_coeff,
+            params.friction_coeff < 1.0,
+            "below 1 (lubricated steel flanks run at 0.03 to 0.1)",
+        )?;
         let p = &params;
         Ok(Self {
             mass: [

@@ -4,6 +4,7 @@ use std::f64::consts::TAU;
 
 use super::DynamicsError;
 use super::excitation::{MeshExcitation, MeshState};
+use crate::range::{finite, positive, within};
 
 /// Geometric errors that shift the flanks along the line of action, independent of load.
 ///
@@ -70,12 +71,7 @@ impl<E: MeshExcitation> WithGeometricErrors<E> {
         pinion_teeth: u32,
         gear_teeth: u32,
     ) -> Result<Self, DynamicsError> {
-        if pinion_teeth == 0 || gear_teeth == 0 {
-            return Err(DynamicsError::NonPositive {
-                name: "tooth count",
-                value: 0.0,
-            });
-        }
+        positive("tooth count", f64::from(pinion_teeth.min(gear_teeth)))?;
         for (name, table, teeth) in [
             (
                 "pinion pitch error table length",
@@ -88,13 +84,12 @@ impl<E: MeshExcitation> WithGeometricErrors<E> {
                 gear_teeth,
             ),
         ] {
-            if !table.is_empty() && table.len() != teeth as usize {
-                return Err(DynamicsError::OutOfRange {
-                    name,
-                    value: table.len() as f64,
-                    expected: "0 or the number of teeth of that gear",
-                });
-            }
+            within(
+                name,
+                table.len() as f64,
+                table.is_empty() || table.len() == teeth as usize,
+                "0 or the number of teeth of that gear",
+            )?;
         }
         let scalars = [
             ("pinion runout", errors.pinion_runout_m),
@@ -113,9 +108,7 @@ impl<E: MeshExcitation> WithGeometricErrors<E> {
                     .map(|v| ("gear pitch error", *v)),
             );
         for (name, value) in scalars.into_iter().chain(tables) {
-            if !value.is_finite() {
-                return Err(DynamicsError::NotFinite { name, value });
-            }
+            finite(name, value)?;
         }
         Ok(Self {
             inner,

@@ -35,8 +35,7 @@ pub fn steel_pair(
     // Bore radii at 40 % of the root radius keep r_f/r_int = 2.5, inside Sainsot's range.
     // Bore radii at a third of the root radius (r_f/r_int = 3, inside Sainsot's range): solid
     // bodies, as ISO 6336's C_R = 1 assumes.
-    let bore =
-        |z: u32, x: f64| module_mm * (z as f64 / 2.0 - (addendum_coeff + 0.25 - x)) / 3.0;
+    let bore = |z: u32, x: f64| module_mm * (z as f64 / 2.0 - (addendum_coeff + 0.25 - x)) / 3.0;
     PairSpec {
         name: format!(
             "spur {z1}/{z2} m {module_mm} b {face_width_mm} h_a* {addendum_coeff} x {x1}/{x2}"

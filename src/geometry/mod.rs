@@ -17,12 +17,12 @@
 //! The tooth below the involute is the fillet cut by the rounded tip of the generating rack
 //! (see [`profile`]); the contact point moves linearly in roll distance along the line of action.
 
-pub mod modification;
-pub mod profile;
 mod error;
 pub mod examples;
 mod involute;
+pub mod modification;
 mod pair;
+pub mod profile;
 mod spec;
 mod validation;
 

@@ -4,7 +4,9 @@
 use std::f64::consts::PI;
 
 use super::pair::cutter_tip_radius_coeff;
-use super::{FaultKind, GeometryError, Member, PairGeometry, PairSpec, Warning, deg_from_rad, profile};
+use super::{
+    FaultKind, GeometryError, Member, PairGeometry, PairSpec, Warning, deg_from_rad, profile,
+};
 use crate::units::mm_from_m;
 
 pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {

@@ -4,6 +4,7 @@ use super::noise::SensorNoise;
 use super::tacho::Tachometer;
 use super::transfer::{ForceMix, TransferPath};
 use crate::dynamics::{Drive, DteAccumulator, DteStatistics, MeshExcitation, Simulator};
+use crate::range::non_negative;
 
 /// One block of generated channels, all of the same length except the tachometer pulses.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -76,12 +77,7 @@ impl<E: MeshExcitation, D: Drive> SignalGenerator<E, D> {
                 simulator_hz: fs,
             });
         }
-        if !(transient_s.is_finite() && transient_s >= 0.0) {
-            return Err(super::SignalError::Negative {
-                name: "start-up transient",
-                value: transient_s,
-            });
-        }
+        non_negative("start-up transient", transient_s)?;
         Ok(Self {
             simulator,
             mix,

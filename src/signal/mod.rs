@@ -22,43 +22,15 @@ pub use profile::{OperatingProfile, SpeedProfile, TorqueProfile};
 pub use tacho::Tachometer;
 pub use transfer::{ForceMix, StructuralMode, TransferPath};
 
+use crate::range::RangeError;
+
 /// What can be wrong with the inputs of the signal stage.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SignalError {
-    /// A quantity that must be positive is zero or negative.
-    #[error("{name} is {value}: it must be positive")]
-    NonPositive {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A quantity that must not be negative is negative.
-    #[error("{name} is {value}: it must not be negative")]
-    Negative {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A quantity is NaN or infinite.
-    #[error("{name} is {value}: it must be a finite number")]
-    NotFinite {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A quantity lies outside its range.
-    #[error("{name} is {value}: it must be {expected}")]
-    OutOfRange {
-        /// What the value is.
-        name: &'static str,
-        /// The offending value.
-        value: f64,
-        /// The allowed range.
-        expected: &'static str,
-    },
+    /// An input outside the values it may take (not finite, not positive, negative, or out of
+    /// its range).
+    #[error(transparent)]
+    Range(#[from] RangeError),
     /// A transfer path without any mode.
     #[error("the transfer path has no structural mode: give at least one")]
     NoModes,

@@ -5,6 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::SignalError;
+use crate::range::non_negative;
 
 /// White Gaussian sensor noise of a given RMS level, reproducible from its seed.
 #[derive(Debug, Clone)]
@@ -23,18 +24,7 @@ impl SensorNoise {
     /// assert!(SensorNoise::new(-0.1, 7).is_err());
     /// ```
     pub fn new(rms_m_per_s2: f64, seed: u64) -> Result<Self, SignalError> {
-        if !rms_m_per_s2.is_finite() {
-            return Err(SignalError::NotFinite {
-                name: "sensor noise level",
-                value: rms_m_per_s2,
-            });
-        }
-        if rms_m_per_s2 < 0.0 {
-            return Err(SignalError::Negative {
-                name: "sensor noise level",
-                value: rms_m_per_s2,
-            });
-        }
+        non_negative("sensor noise level", rms_m_per_s2)?;
         Ok(Self {
             rng: ChaCha8Rng::seed_from_u64(seed),
             rms_m_per_s2,

@@ -2,6 +2,7 @@
 
 use super::SignalError;
 use crate::dynamics::{Drive, DriveState};
+use crate::range::{non_negative, positive, within};
 use crate::units::{rad_per_s_from_hz, rad_per_s_from_rpm};
 
 /// Pinion speed over time.
@@ -62,23 +63,6 @@ pub struct OperatingProfile {
     ramp_s: f64,
 }
 
-fn finite(name: &'static str, value: f64) -> Result<(), SignalError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(SignalError::NotFinite { name, value })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<(), SignalError> {
-    finite(name, value)?;
-    if value < 0.0 {
-        Err(SignalError::Negative { name, value })
-    } else {
-        Ok(())
-    }
-}
-
 impl OperatingProfile {
     /// Validates and builds a profile. Speeds and torques must be finite and not negative (the
     /// model has no back-flank contact, so the load must not reverse), a ramp lasts a positive
@@ -101,13 +85,7 @@ impl OperatingProfile {
             } => {
                 non_negative("ramp start speed", start_rpm)?;
                 non_negative("ramp end speed", end_rpm)?;
-                finite("ramp duration", duration_s)?;
-                if duration_s <= 0.0 {
-                    return Err(SignalError::NonPositive {
-                        name: "ramp duration",
-                        value: duration_s,
-                    });
-                }
+                positive("ramp duration", duration_s)?;
             }
         }
         match torque {
@@ -120,13 +98,12 @@ impl OperatingProfile {
                 non_negative("mean load torque", mean_nm)?;
                 non_negative("load fluctuation amplitude", amplitude_nm)?;
                 non_negative("load fluctuation frequency", frequency_hz)?;
-                if amplitude_nm > mean_nm {
-                    return Err(SignalError::OutOfRange {
-                        name: "load fluctuation amplitude",
-                        value: amplitude_nm,
-                        expected: "not above the mean load torque (the load would reverse)",
-                    });
-                }
+                within(
+                    "load fluctuation amplitude",
+                    amplitude_nm,
+                    amplitude_nm <= mean_nm,
+                    "not above the mean load torque (the load would reverse)",
+                )?;
             }
         }
         let (start_rpm, end_rpm, ramp_s) = match speed {

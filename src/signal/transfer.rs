@@ -2,6 +2,7 @@
 
 use super::SignalError;
 use crate::dynamics::Sample;
+use crate::range::{positive, within};
 use crate::units::rad_per_s_from_hz;
 
 /// One structural resonance of the housing seen from the sensor.
@@ -102,12 +103,7 @@ impl TransferPath {
     /// assert!(TransferPath::new(&[too_high], 50_000.0).is_err());
     /// ```
     pub fn new(modes: &[StructuralMode], sample_rate_hz: f64) -> Result<Self, SignalError> {
-        if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
-            return Err(SignalError::NonPositive {
-                name: "sample rate",
-                value: sample_rate_hz,
-            });
-        }
+        positive("sample rate", sample_rate_hz)?;
         if modes.is_empty() {
             return Err(SignalError::NoModes);
         }
@@ -124,19 +120,13 @@ impl TransferPath {
                     nyquist_hz: nyquist,
                 });
             }
-            if !(mode.damping_ratio > 0.0 && mode.damping_ratio < 1.0) {
-                return Err(SignalError::OutOfRange {
-                    name: "structural damping ratio",
-                    value: mode.damping_ratio,
-                    expected: "between 0 and 1, exclusive",
-                });
-            }
-            if !(mode.modal_mass_kg.is_finite() && mode.modal_mass_kg > 0.0) {
-                return Err(SignalError::NonPositive {
-                    name: "modal mass",
-                    value: mode.modal_mass_kg,
-                });
-            }
+            within(
+                "structural damping ratio",
+                mode.damping_ratio,
+                mode.damping_ratio > 0.0 && mode.damping_ratio < 1.0,
+                "between 0 and 1, exclusive",
+            )?;
+            positive("modal mass", mode.modal_mass_kg)?;
             let w = rad_per_s_from_hz(mode.frequency_hz);
             let k = w / (w * t / 2.0).tan();
             let z = mode.damping_ratio;

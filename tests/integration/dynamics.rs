@@ -7,6 +7,7 @@ use gearcm::dynamics::{
     FOX_GOODWIN_BETA, MeshExcitation, MeshState, RectangularMesh, Simulator, SimulatorConfig,
     SpurPairModel, SpurPairParams, natural_frequencies_hz,
 };
+use gearcm::range::RangeError;
 use gearcm::signal::{OperatingProfile, SpeedProfile, TorqueProfile};
 use realfft::RealFftPlanner;
 
@@ -477,7 +478,10 @@ fn unstable_or_invalid_parameters_are_rejected_with_the_value() {
         ..base
     })
     .unwrap_err();
-    assert!(matches!(err, DynamicsError::NonPositive { .. }), "{err}");
+    assert!(
+        matches!(err, DynamicsError::Range(RangeError::NonPositive { .. })),
+        "{err}"
+    );
     let err = SpurPairModel::new(SpurPairParams {
         friction_coeff: 1.5,
         ..base

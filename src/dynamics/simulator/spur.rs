@@ -10,6 +10,7 @@ use super::table::TabulatedMesh;
 use crate::dynamics::{
     DOF, DynamicsError, MeshExcitation, MeshState, SpurPairModel, natural_frequencies_hz,
 };
+use crate::range::RangeError;
 use crate::units::{hz_from_rad_per_s, rad_per_s_from_hz};
 
 /// Mesh quantities evaluated at one instant.
@@ -129,10 +130,11 @@ impl<E: MeshExcitation, D: Drive> Simulator<E, D> {
         let teeth = excitation.pinion_teeth().map_or(0.0, f64::from);
         let mesh_hz_max = hz_from_rad_per_s(max_speed * teeth);
         if !mesh_hz_max.is_finite() {
-            return Err(DynamicsError::NotFinite {
+            return Err(RangeError::NotFinite {
                 name: "top pinion speed",
                 value: max_speed,
-            });
+            }
+            .into());
         }
         if fs <= 2.0 * mesh_hz_max {
             return Err(DynamicsError::SampleRateTooLow {

@@ -2,9 +2,10 @@
 //! highest mode, the stability limit and the steps per mesh period.
 
 use crate::dynamics::DynamicsError;
+use crate::range::{RangeError, non_negative, positive, within};
+use crate::units::rad_per_s_from_hz;
 #[cfg(doc)]
 use crate::{dynamics::MeshExcitation, stiffness::MeshTable};
-use crate::units::rad_per_s_from_hz;
 
 /// Settings of the integrator and of the speed governor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,42 +83,18 @@ impl SimulatorConfig {
     /// Checks the settings: a positive, finite sample rate, period error and steps per mesh
     /// period, a Newmark beta in (0, 1/2] and a governor that is not negative.
     pub(super) fn validate(&self) -> Result<(), DynamicsError> {
-            let fs = self.sample_rate_hz;
-            if !(fs.is_finite() && fs > 0.0) {
-                return Err(DynamicsError::NonPositive {
-                    name: "sample rate",
-                    value: fs,
-                });
-            }
-            let beta = self.newmark_beta;
-            if !(beta > 0.0 && beta <= 0.5) {
-                return Err(DynamicsError::OutOfRange {
-                    name: "Newmark beta",
-                    value: beta,
-                    expected: "in (0, 1/2]",
-                });
-            }
-            if !(self.max_period_error.is_finite() && self.max_period_error > 0.0) {
-                return Err(DynamicsError::NonPositive {
-                    name: "largest period error",
-                    value: self.max_period_error,
-                });
-            }
-            if !(self.min_steps_per_mesh_period.is_finite() && self.min_steps_per_mesh_period > 0.0)
-            {
-                return Err(DynamicsError::NonPositive {
-                    name: "steps per mesh period",
-                    value: self.min_steps_per_mesh_period,
-                });
-            }
-            for (name, value) in [
-                ("governor bandwidth", self.governor_bandwidth_hz),
-                ("governor damping ratio", self.governor_damping_ratio),
-            ] {
-                if !(value.is_finite() && value >= 0.0) {
-                    return Err(DynamicsError::Negative { name, value });
-                }
-            }
+        positive("sample rate", self.sample_rate_hz)?;
+        let beta = self.newmark_beta;
+        within(
+            "Newmark beta",
+            beta,
+            beta > 0.0 && beta <= 0.5,
+            "in (0, 1/2]",
+        )?;
+        positive("largest period error", self.max_period_error)?;
+        positive("steps per mesh period", self.min_steps_per_mesh_period)?;
+        non_negative("governor bandwidth", self.governor_bandwidth_hz)?;
+        non_negative("governor damping ratio", self.governor_damping_ratio)?;
         Ok(())
     }
 
@@ -126,53 +103,59 @@ impl SimulatorConfig {
     /// the stability margin and its period error within [`SimulatorConfig::max_period_error`],
     /// and at least [`SimulatorConfig::min_steps_per_mesh_period`] steps per period of the
     /// mesh frequency at top speed `top_mesh_hz` (Hz).
-    pub(super) fn substeps(&self, highest_mode_hz: f64, top_mesh_hz: f64) -> Result<u32, DynamicsError> {
+    pub(super) fn substeps(
+        &self,
+        highest_mode_hz: f64,
+        top_mesh_hz: f64,
+    ) -> Result<u32, DynamicsError> {
         let fs = self.sample_rate_hz;
         let beta = self.newmark_beta;
         let omega_max = rad_per_s_from_hz(highest_mode_hz);
-            match self.substeps_override {
-                Some(n) if n > 0 => Ok(n),
-                Some(n) => Err(DynamicsError::NonPositive {
-                    name: "sub-step count",
-                    value: f64::from(n),
-                }),
-                None => {
-                    let by_mesh = (self.min_steps_per_mesh_period * top_mesh_hz / fs).ceil();
-                    let stability_limit = if beta < 0.25 {
-                        STABILITY_MARGIN / (0.25 - beta).sqrt()
-                    } else {
-                        f64::INFINITY
-                    };
-                    // The period error grows with omega h, so the counts that meet both bounds are
-                    // all those from the smallest up: double to one that does, then bisect.
-                    let meets = |n: f64| {
-                        let omega_h = omega_max / (fs * n);
-                        omega_h <= stability_limit
-                            && newmark_period_error(beta, omega_h)
-                                .is_some_and(|e| e.abs() <= self.max_period_error)
-                    };
-                    let (mut lo, mut hi) = (0.0, 1.0);
-                    while !meets(hi) {
-                        (lo, hi) = (hi, 2.0 * hi);
-                        if hi > f64::from(u32::MAX) {
-                            return Err(DynamicsError::OutOfRange {
-                                name: "sub-steps per sample for the largest period error",
-                                value: hi,
-                                expected: "below 2^32",
-                            });
-                        }
-                    }
-                    while hi - lo > 1.0 {
-                        let mid = (0.5 * (lo + hi)).floor();
-                        if meets(mid) {
-                            hi = mid;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    Ok(hi.max(by_mesh) as u32)
-                }
+        match self.substeps_override {
+            Some(n) if n > 0 => Ok(n),
+            Some(n) => Err(RangeError::NonPositive {
+                name: "sub-step count",
+                value: f64::from(n),
             }
+            .into()),
+            None => {
+                let by_mesh = (self.min_steps_per_mesh_period * top_mesh_hz / fs).ceil();
+                let stability_limit = if beta < 0.25 {
+                    STABILITY_MARGIN / (0.25 - beta).sqrt()
+                } else {
+                    f64::INFINITY
+                };
+                // The period error grows with omega h, so the counts that meet both bounds are
+                // all those from the smallest up: double to one that does, then bisect.
+                let meets = |n: f64| {
+                    let omega_h = omega_max / (fs * n);
+                    omega_h <= stability_limit
+                        && newmark_period_error(beta, omega_h)
+                            .is_some_and(|e| e.abs() <= self.max_period_error)
+                };
+                let (mut lo, mut hi) = (0.0, 1.0);
+                while !meets(hi) {
+                    (lo, hi) = (hi, 2.0 * hi);
+                    if hi > f64::from(u32::MAX) {
+                        return Err(RangeError::OutOfRange {
+                            name: "sub-steps per sample for the largest period error",
+                            value: hi,
+                            expected: "below 2^32",
+                        }
+                        .into());
+                    }
+                }
+                while hi - lo > 1.0 {
+                    let mid = (0.5 * (lo + hi)).floor();
+                    if meets(mid) {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                Ok(hi.max(by_mesh) as u32)
+            }
+        }
     }
 }
 

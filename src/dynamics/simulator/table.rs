@@ -2,9 +2,9 @@
 
 use super::lumped::{Friction, LumpedMesh};
 use super::period::PeriodReduction;
-use crate::stiffness::{MeshTable, TableRow};
 #[cfg(doc)]
 use crate::dynamics::{MeshExcitation, SimulatorConfig};
+use crate::stiffness::{MeshTable, TableRow};
 
 /// One row of the simulator's copy of a [`MeshTable`], with the interpolation steps to the
 /// next row and the friction terms worked out once: one cache line.
