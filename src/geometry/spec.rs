@@ -1,6 +1,6 @@
 //! A gear pair as the user specified it (SI), before any derived quantity.
 
-use super::{LeadCrowning, Member, Relief, RootModel};
+use super::{Fault, LeadCrowning, Member, Relief, RootModel};
 
 /// Isotropic elastic material and density of one gear.
 #[derive(Debug, Clone, Copy, PartialEq)]

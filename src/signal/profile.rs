@@ -77,7 +77,9 @@ impl OperatingProfile {
     /// ```
     pub fn new(speed: SpeedProfile, torque: TorqueProfile) -> Result<Self, SignalError> {
         match speed {
-            SpeedProfile::Constant { speed_rpm } => non_negative("pinion speed", speed_rpm)?,
+            SpeedProfile::Constant { speed_rpm } => {
+                non_negative("pinion speed", speed_rpm)?;
+            }
             SpeedProfile::Ramp {
                 start_rpm,
                 end_rpm,
@@ -89,7 +91,9 @@ impl OperatingProfile {
             }
         }
         match torque {
-            TorqueProfile::Constant { torque_nm } => non_negative("load torque", torque_nm)?,
+            TorqueProfile::Constant { torque_nm } => {
+                non_negative("load torque", torque_nm)?;
+            }
             TorqueProfile::Fluctuating {
                 mean_nm,
                 amplitude_nm,
