@@ -17,7 +17,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{Fault, FaultKind, Member, rad_from_deg};
+use crate::geometry::{Fault, FaultKind, Member};
+use crate::units::{m_from_mm, rad_from_deg};
 
 /// Root crack direction from the tooth centreline when `angle_deg` is absent (deg).
 pub const DEFAULT_CRACK_ANGLE_DEG: f64 = 45.0;
@@ -145,16 +146,16 @@ impl FaultConfig {
         let tooth = self.tooth.ok_or_else(|| missing("tooth", "a fault"))?;
         let kind = match self.kind.as_str() {
             "root_crack" => FaultKind::RootCrack {
-                depth_m: need("depth_mm", self.depth_mm)? * 1e-3,
+                depth_m: m_from_mm(need("depth_mm", self.depth_mm)?),
                 angle_rad: rad_from_deg(self.angle_deg.unwrap_or(DEFAULT_CRACK_ANGLE_DEG)),
             },
             "spall" => FaultKind::Spall {
-                width_m: need("width_mm", self.width_mm)? * 1e-3,
-                length_m: need("length_mm", self.length_mm)? * 1e-3,
-                centre_radius_m: self.centre_radius_mm.map(|v| v * 1e-3),
+                width_m: m_from_mm(need("width_mm", self.width_mm)?),
+                length_m: m_from_mm(need("length_mm", self.length_mm)?),
+                centre_radius_m: self.centre_radius_mm.map(m_from_mm),
             },
             "broken_tooth" => FaultKind::BrokenTooth {
-                lost_height_m: need("lost_height_mm", self.lost_height_mm)? * 1e-3,
+                lost_height_m: m_from_mm(need("lost_height_mm", self.lost_height_mm)?),
             },
             _ => FaultKind::MissingTooth,
         };
