@@ -8,8 +8,10 @@
 //! 4. `report`: the HTML report, the flag table and one analysis MCAP per log for the
 //!    dashboards.
 //!
-//! Everything is reproducible: the sweeps fix every seed, and each log's metadata holds its
-//! scenario, seed and gear file.
+//! The sweeps, scenarios and gear file are the bundled ones compiled into the binary
+//! ([`crate::io::bundled`]), so the demo runs from any directory; `--datasets DIR` reads them
+//! from DIR instead. Everything is reproducible: the sweeps fix every seed, and each log's
+//! metadata holds its scenario, seed and gear file.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -20,8 +22,12 @@ use serde_json::json;
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions, FeatureSet};
 use crate::flags::CompareOptions;
 use crate::io::baseline_file::write_baseline;
+use crate::io::bundled;
+use crate::io::config::load_gear_file_from;
 use crate::io::feature_table::table_from_rows;
-use crate::io::sweep::load_sweep;
+use crate::io::source::Source;
+use crate::io::sweep::load_sweep_from;
+use crate::pipeline::baseline::gear_identity;
 use crate::pipeline::compare::compare_inputs;
 use crate::pipeline::extract::{ExtractSettings, extract_files};
 use crate::pipeline::flag_table::flag_table;
@@ -29,23 +35,25 @@ use crate::pipeline::generate::{Generated, generate};
 use crate::pipeline::report::{report_data, write_analysis_logs, write_report};
 use crate::pipeline::{Warnings, no_progress};
 
-use super::common::{identity, progress_bar, say_extracted, verdict_json};
+use super::common::{progress_bar, say_extracted, verdict_json};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm demo`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gearcm demo\n  gearcm demo --out /tmp/demo --json\n\n\
-Run from the gearcm checkout (the bundled sweeps are in datasets/sweeps/), or point \
---datasets at that folder."
+    after_help = "Examples:\n  gearcm demo\n  gearcm demo --out /tmp/demo --json\n  \
+gearcm datasets export my-datasets && gearcm demo --datasets my-datasets\n\n\
+The bundled sweeps (sweeps/demo-fleet.toml, demo-faults.toml, demo-mods.toml), their scenario \
+and gear file are compiled into gearcm, so the demo runs from any directory. --datasets DIR \
+reads them from DIR instead, laid out as `gearcm datasets export DIR` writes them."
 )]
 pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "gearcm-demo")]
     pub out: PathBuf,
-    /// The bundled `datasets` folder.
-    #[arg(long, default_value = "datasets")]
-    pub datasets: PathBuf,
+    /// A datasets folder to read the sweeps from (default: the bundled datasets).
+    #[arg(long, value_name = "DIR")]
+    pub datasets: Option<PathBuf>,
     /// Feature window (s).
     #[arg(long, default_value_t = 1.0)]
     pub window_s: f64,
@@ -57,9 +65,9 @@ fn step(quiet: bool, t0: Instant, what: &str) {
     }
 }
 
-/// Generates the sweep `path` into `out`, with a progress bar unless `quiet`.
-fn generate_sweep(path: &Path, out: &Path, quiet: bool) -> CliResult<Generated> {
-    let plan = load_sweep(path)?;
+/// Generates the sweep `path` of `source` into `out`, with a progress bar unless `quiet`.
+fn generate_sweep(source: Source, path: &Path, out: &Path, quiet: bool) -> CliResult<Generated> {
+    let plan = load_sweep_from(source, path)?;
     let bar = progress_bar(
         plan.points.len(),
         "{bar:40} {pos}/{len} logs {elapsed} (eta {eta})",
@@ -77,20 +85,26 @@ fn generate_sweep(path: &Path, out: &Path, quiet: bool) -> CliResult<Generated> 
 /// Runs `gearcm demo`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let t0 = Instant::now();
-    let sweeps = args.datasets.join("sweeps");
+    // Bundled files are shown under datasets/, the path they have in the source tree.
+    let (source, datasets) = match &args.datasets {
+        Some(dir) => (Source::Files, dir.clone()),
+        None => (Source::Bundled, PathBuf::from(bundled::ROOT)),
+    };
+    let sweeps = datasets.join("sweeps");
     let sweep = |name: &str| -> CliResult<PathBuf> {
         let p = sweeps.join(name);
-        if !p.is_file() {
+        if !source.is_file(&p) {
             bail!(
-                "{}: bundled sweep not found: run `gearcm demo` from the gearcm checkout or give --datasets",
-                p.display()
+                "{}: demo sweep not found in --datasets {}: `gearcm datasets export DIR` writes the bundled ones out",
+                p.display(),
+                datasets.display()
             );
         }
         Ok(p)
     };
     let fleet_sweep = sweep("demo-fleet.toml")?;
     let check_sweeps = [sweep("demo-faults.toml")?, sweep("demo-mods.toml")?];
-    let gear_file = args.datasets.join("gears/spur-22-133.toml");
+    let gear_file = datasets.join("gears/spur-22-133.toml");
     let out = &args.out;
     if !(args.window_s.is_finite() && args.window_s > 0.0) {
         bail!(
@@ -107,7 +121,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         t0,
         "simulating the healthy fleet (demo-fleet.toml)",
     );
-    let fleet = generate_sweep(&fleet_sweep, &out.join("fleet"), json_out)?;
+    let fleet = generate_sweep(source, &fleet_sweep, &out.join("fleet"), json_out)?;
     warnings.extend(&fleet.warnings);
     let mut check_logs = Vec::new();
     for (i, s) in check_sweeps.iter().enumerate() {
@@ -117,6 +131,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             &format!("simulating the logs to check ({})", s.display()),
         );
         let g = generate_sweep(
+            source,
             s,
             &out.join(if i == 0 { "check-faults" } else { "check-mods" }),
             json_out,
@@ -144,7 +159,9 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         &set,
         BaselineKind::DataDriven,
         BaselineOptions::default(),
-        Some(identity(&gear_file)?),
+        Some(gear_identity(
+            &load_gear_file_from(source, &gear_file)?.spec,
+        )),
         vec![features_path.display().to_string()],
     )?;
     let baseline_path = write_baseline(&baseline, &out.join("baseline.json"))?;

@@ -28,9 +28,10 @@
 //!
 //! Confidence figures are not given: the study reports the confusion table of these rules.
 
-use super::compare::{ChannelVerdict, FeatureDeviation, LogVerdict};
+use super::compare::{ChannelVerdict, Deviation, LogVerdict};
 use super::{CompareOptions, Level};
 use crate::baseline::Baseline;
+use crate::features::{WindowFeatureNames, WindowFeatures};
 
 /// Energy-ratio deviation over the largest local-fault deviation above which a pattern is read
 /// as a modification deviation: 18 to 40 for the relief and shift deviations of the labelled
@@ -113,7 +114,7 @@ impl Diagnosis {
     }
 }
 
-fn z_of(typical: &[FeatureDeviation], name: &str) -> f64 {
+fn z_of(typical: &[Deviation], name: &str) -> f64 {
     typical
         .iter()
         .find(|d| d.name == name)
@@ -121,7 +122,7 @@ fn z_of(typical: &[FeatureDeviation], name: &str) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-fn max_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
+fn max_of(typical: &[Deviation], names: &[&str]) -> f64 {
     names
         .iter()
         .map(|n| z_of(typical, n))
@@ -129,7 +130,7 @@ fn max_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
         .fold(f64::NAN, f64::max)
 }
 
-fn max_abs_of(typical: &[FeatureDeviation], names: &[&str]) -> f64 {
+fn max_abs_of(typical: &[Deviation], names: &[&str]) -> f64 {
     names
         .iter()
         .map(|n| z_of(typical, n).abs())
@@ -159,7 +160,7 @@ pub fn num(x: f64) -> String {
     }
 }
 
-fn sentence(d: &FeatureDeviation) -> String {
+fn sentence(d: &Deviation) -> String {
     let z = d.z.unwrap_or(f64::NAN);
     let verb = if z >= 0.0 { "rose" } else { "fell" };
     format!(
@@ -171,17 +172,25 @@ fn sentence(d: &FeatureDeviation) -> String {
     )
 }
 
-const LOCAL_PINION: &[&str] = &["fm4", "na4", "na4_star", "m6a"];
-const LOCAL_GEAR: &[&str] = &["fm4_gear", "na4_gear", "na4_star_gear", "m6a_gear"];
-const SIDEBANDS_PINION: &[&str] = &["ser_h1", "ser_h2", "ser_h3"];
-const SIDEBANDS_GEAR: &[&str] = &["ser_gear_h1", "ser_gear_h2", "ser_gear_h3"];
+/// The feature names, from the row definition.
+const N: WindowFeatureNames = WindowFeatures::NAMES;
+
+/// Local-fault indicators of each shaft's synchronous average.
+const LOCAL_PINION: &[&str] = &[N.fm4, N.na4, N.na4_star, N.m6a];
+/// The same for the gear shaft.
+const LOCAL_GEAR: &[&str] = &[N.fm4_gear, N.na4_gear, N.na4_star_gear, N.m6a_gear];
+/// Sideband energy ratios at the pinion shaft spacing.
+const SIDEBANDS_PINION: &[&str] = &[N.ser_h1, N.ser_h2, N.ser_h3];
+/// Sideband energy ratios at the gear shaft spacing.
+const SIDEBANDS_GEAR: &[&str] = &[N.ser_gear_h1, N.ser_gear_h2, N.ser_gear_h3];
+/// Indicators of the mesh as a whole: its harmonics, the RMS, the crest factor and FM0.
 const MESH: &[&str] = &[
-    "mesh_amplitude_h1",
-    "mesh_amplitude_h2",
-    "mesh_amplitude_h3",
-    "rms",
-    "crest_factor",
-    "fm0",
+    N.mesh_amplitude_h1,
+    N.mesh_amplitude_h2,
+    N.mesh_amplitude_h3,
+    N.rms,
+    N.crest_factor,
+    N.fm0,
 ];
 
 /// The diagnosis of one channel.
@@ -197,7 +206,7 @@ pub fn diagnose_channel(
         return Diagnosis::unanalysed(&format!("channel `{}`: {}", c.channel, c.notes.join("; ")));
     }
     let t = &c.typical;
-    let mut ranked: Vec<&FeatureDeviation> = t.iter().filter(|d| d.z.is_some()).collect();
+    let mut ranked: Vec<&Deviation> = t.iter().filter(|d| d.z.is_some()).collect();
     ranked.sort_by(|a, b| {
         b.z.unwrap_or(0.0)
             .abs()
@@ -229,10 +238,10 @@ pub fn diagnose_channel(
     let side_p = pos(max_of(t, SIDEBANDS_PINION));
     let side_g = pos(max_of(t, SIDEBANDS_GEAR));
     let local = local_p.max(local_g);
-    let er = pos(max_of(t, &["energy_ratio", "energy_ratio_gear"]));
+    let er = pos(max_of(t, &[N.energy_ratio, N.energy_ratio_gear]));
     let env = pos(max_of(
         t,
-        &["envelope_amplitude_o1", "envelope_amplitude_gear_o1"],
+        &[N.envelope_amplitude_o1, N.envelope_amplitude_gear_o1],
     ));
     let mesh = max_abs_of(t, MESH);
     let level = c.status.name();
@@ -275,9 +284,9 @@ pub fn diagnose_channel(
             )
         } else {
             let key = if pinion {
-                "event_spread"
+                N.event_spread
             } else {
-                "event_spread_gear"
+                N.event_spread_gear
             };
             match c.shape.get(key).copied().filter(|s| s.is_finite()) {
                 Some(s) if s < CRACK_SPREAD => {

@@ -3,11 +3,13 @@
 
 pub mod atomic;
 pub mod baseline_file;
+pub mod bundled;
 pub mod config;
 pub mod csv_log;
 pub mod fault;
 pub mod feature_table;
 pub mod mcap;
 pub mod scenario;
+pub mod source;
 pub mod sweep;
 pub mod table;

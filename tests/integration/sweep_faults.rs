@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use gearcm::io::config::parse_gear_file;
+use gearcm::io::source::Source;
 use gearcm::io::sweep::parse_sweep;
 
 fn root() -> PathBuf {
@@ -63,7 +64,7 @@ fn gear_files_and_sweeps_refuse_the_same_bad_fault_specs() {
             gear.contains(&format!("fault[0].{key}")),
             "{fault:?}: {gear}"
         );
-        let sweep = parse_sweep(&sweep_file(fault), &sweep_path())
+        let sweep = parse_sweep(Source::Files, &sweep_file(fault), &sweep_path())
             .expect_err(&format!("sweep accepted {fault:?}"))
             .to_string();
         assert!(
@@ -82,7 +83,7 @@ fn gear_files_and_sweeps_accept_the_same_good_fault_specs() {
         "kind = \"missing_tooth\"",
     ] {
         let spec = parse_gear_file(&gear_file(fault), Path::new("pair.toml")).unwrap();
-        let plan = parse_sweep(&sweep_file(fault), &sweep_path()).unwrap();
+        let plan = parse_sweep(Source::Files, &sweep_file(fault), &sweep_path()).unwrap();
         let run = plan.request(0).unwrap();
         assert_eq!(run.spec.faults, spec.faults, "{fault:?}");
         assert_eq!(run.label, fault.split('"').nth(1).unwrap());
@@ -93,10 +94,14 @@ fn gear_files_and_sweeps_accept_the_same_good_fault_specs() {
 fn a_random_fault_kind_needs_its_severity_range() {
     let text = "name = \"r\"\nbase = \"../scenarios/seed000-healthy.toml\"\nseed = 1\n\
                 [random]\ndraws = 2\nfault_kind = [\"none\", \"spall\"]\nspall_width_mm = [5.0, 10.0]\n";
-    let e = parse_sweep(text, &sweep_path()).unwrap_err().to_string();
+    let e = parse_sweep(Source::Files, text, &sweep_path())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("random.spall_length_mm"), "{e}");
     let text = text.replace("\"spall\"]", "\"pitting\"]");
-    let e = parse_sweep(&text, &sweep_path()).unwrap_err().to_string();
+    let e = parse_sweep(Source::Files, &text, &sweep_path())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("random.fault_kind[1]") && e.contains("pitting"),
         "{e}"
