@@ -1,5 +1,7 @@
 //! The `gearcm` binary: a thin shell over [`gearcm::cli`].
 
-fn main() {
-    std::process::exit(gearcm::cli::main());
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    gearcm::cli::main()
 }

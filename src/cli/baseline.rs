@@ -148,7 +148,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let written = write_baseline(&baseline, &args.out)?;
     say_warnings(&warnings);
     for w in &baseline.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     if json_out {
         let mut said: Vec<String> = warnings.iter().map(|w| w.message.clone()).collect();
@@ -162,7 +162,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "out": written.display().to_string(),
         }));
     } else {
-        println!(
+        outln!(
             "{} baseline from {rows} windows in {} operating bin(s) -> {}",
             baseline.kind.name(),
             baseline.bins.len(),

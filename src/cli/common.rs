@@ -107,10 +107,10 @@ pub(crate) fn check_gear(input: &InputArgs, baseline: &Baseline) -> CliResult<()
 /// Says on stderr what the feature stage skipped and the discontinuities it met.
 pub(crate) fn say_extracted(extracted: &Extracted) {
     for d in &extracted.discontinuities {
-        eprintln!("warning: {d}");
+        errln!("warning: {d}");
     }
     for (file, e) in &extracted.failed {
-        eprintln!("warning: skipped {file}: {e}");
+        errln!("warning: skipped {file}: {e}");
     }
 }
 

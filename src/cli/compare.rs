@@ -120,7 +120,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let compared = compare_inputs(&args.inputs, &settings, &baseline, options, &|| bar.inc(1));
     bar.finish_and_clear();
     for note in &compared.notes {
-        eprintln!("warning: {note}");
+        errln!("warning: {note}");
     }
     let analysis = match &args.mcap_dir {
         Some(d) => write_analysis_logs(d, &compared)?,
@@ -142,7 +142,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         }));
     } else {
         for v in verdicts {
-            println!(
+            outln!(
                 "{:<7} score {:>8.1}  {}  {}",
                 v.status.name(),
                 v.score,
@@ -150,7 +150,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 v.diagnosis.text
             );
         }
-        println!(
+        outln!(
             "{} log(s) against the {} baseline {} -> {}",
             verdicts.len(),
             baseline.kind.name(),

@@ -61,7 +61,7 @@ pub struct Args {
 
 fn step(quiet: bool, t0: Instant, what: &str) {
     if !quiet {
-        eprintln!("[{:6.1} s] {what}", t0.elapsed().as_secs_f64());
+        errln!("[{:6.1} s] {what}", t0.elapsed().as_secs_f64());
     }
 }
 
@@ -77,7 +77,7 @@ fn generate_sweep(source: Source, path: &Path, out: &Path, quiet: bool) -> CliRe
     bar.finish_and_clear();
     let g = generated?;
     for (file, e) in g.failures() {
-        eprintln!("error: {file}: {e}");
+        errln!("error: {file}: {e}");
     }
     Ok(g)
 }
@@ -179,7 +179,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         &no_progress,
     );
     for note in &compared.notes {
-        eprintln!("warning: {note}");
+        errln!("warning: {note}");
     }
     let flags_path = flag_table(&compared.verdicts, &compared.options)
         .write(&out.join("flags.parquet"))
@@ -218,7 +218,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         }));
     } else {
         for v in &compared.verdicts {
-            println!(
+            outln!(
                 "{:<7} {:>8.1}  {}  {}",
                 v.status.name(),
                 v.score,
@@ -226,8 +226,8 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 v.diagnosis.finding.name()
             );
         }
-        println!("report: {}", report.display());
-        println!("({seconds:.1} s)");
+        outln!("report: {}", report.display());
+        outln!("({seconds:.1} s)");
     }
     Ok(0)
 }

@@ -75,7 +75,7 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 "error": reason,
             }));
         }
-        eprintln!("error: {reason}");
+        errln!("error: {reason}");
         return Ok(2);
     }
 
@@ -95,7 +95,7 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "window_s": args.input.window_s,
         }));
     } else {
-        println!(
+        outln!(
             "{n_rows} feature rows from {} file(s) ({} failed) -> {}",
             files.len(),
             failed.len(),

@@ -49,7 +49,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         Err(e) => {
             if let GenerateError::AllFailed { failures, .. } = &e {
                 for (file, reason) in failures {
-                    eprintln!("error: {file}: {reason}");
+                    errln!("error: {file}: {reason}");
                 }
             }
             return Err(e.into());
@@ -67,7 +67,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     }
     let mut failed = Vec::new();
     for (file, e) in g.failures() {
-        eprintln!("error: {file}: {e}");
+        errln!("error: {file}: {e}");
         failed.push(json!({ "file": file, "error": e }));
     }
     say_warnings(&g.warnings);
@@ -84,7 +84,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "warnings": g.warnings,
         }));
     } else {
-        println!(
+        outln!(
             "{}: {ok} of {} logs written to {}, labels in {}",
             g.name,
             g.results.len(),

@@ -2,7 +2,11 @@
 //!
 //! Exit codes: 0 ok, 1 `compare` found a flag at or above `--fail-on`, 2 an error (a one-line
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
-//! JSON object on stdout; logs and progress go to stderr.
+//! JSON object on stdout; logs and progress go to stderr. Commands print through [`output`]
+//! (`outln!`, `errln!`), so a reader that closes the pipe early ends the output quietly.
+
+#[macro_use]
+mod output;
 
 mod baseline;
 mod common;
@@ -14,6 +18,8 @@ mod report;
 mod simulate;
 mod stiffness;
 mod study;
+
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
@@ -76,12 +82,20 @@ pub(crate) type CliResult<T> = Result<T, anyhow::Error>;
 
 /// Prints a JSON object on stdout (the one line `--json` promises).
 pub(crate) fn print_json(value: &serde_json::Value) {
-    println!("{value}");
+    outln!("{value}");
 }
 
-/// Runs the command line and returns the process exit code.
-pub fn main() -> i32 {
-    let cli = Cli::parse();
+/// Runs the command line and returns the process exit status.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version (status 0) or a usage error (status 2). A closed pipe under
+            // `gearcm --help | head -1` is nothing to report.
+            let _ = e.print();
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
     init_tracing(cli.verbose);
     let result = match &cli.command {
         Command::Stiffness(args) => stiffness::run(args, cli.json),
@@ -94,7 +108,7 @@ pub fn main() -> i32 {
         Command::Report(args) => report::run(args, cli.json),
         Command::Demo(args) => demo::run(args, cli.json),
     };
-    match result {
+    let code = match result {
         Ok(code) => code,
         Err(e) => {
             // One line: the chain of contexts, outermost first.
@@ -103,10 +117,15 @@ pub fn main() -> i32 {
                 .map(|c| c.to_string())
                 .collect::<Vec<_>>()
                 .join(": ");
-            eprintln!("error: {}", msg.replace('\n', " "));
+            errln!("error: {}", msg.replace('\n', " "));
             2
         }
+    };
+    if let Some(e) = output::stdout_error() {
+        errln!("error: writing the standard output: {e}");
+        return ExitCode::from(2);
     }
+    ExitCode::from(u8::try_from(code).unwrap_or(2))
 }
 
 fn init_tracing(verbose: u8) {

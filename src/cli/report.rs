@@ -67,7 +67,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     );
     bar.finish_and_clear();
     for note in &compared.notes {
-        eprintln!("warning: {note}");
+        errln!("warning: {note}");
     }
     let note = format!(
         "{} input(s) compared with {}; every simulated log says its seed and scenario in its metadata.",
@@ -87,7 +87,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "analysis_logs": analysis.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         }));
     } else {
-        println!(
+        outln!(
             "report of {} log(s) -> {}",
             compared.verdicts.len(),
             path.display()

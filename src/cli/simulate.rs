@@ -120,7 +120,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         print_json(&out);
     } else {
         let s = &outcome.stats;
-        println!(
+        outln!(
             "{} ({}): {} samples at {} Hz, mesh frequency {:.2} Hz, written to {}",
             label,
             args.scenario.display(),
@@ -129,9 +129,14 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             outcome.mesh_frequency_hz,
             args.out.display()
         );
-        println!(
+        outln!(
             "  DTE after the transient: mean {:.4e} m, std {:.4e} m, rms {:.4e} m, sra {:.4e} m, ppv {:.4e} m, kurtosis {:.4}",
-            s.dte_mean_m, s.dte_std_m, s.dte_rms_m, s.dte_sra_m, s.dte_ppv_m, s.dte_kurtosis
+            s.dte_mean_m,
+            s.dte_std_m,
+            s.dte_rms_m,
+            s.dte_sra_m,
+            s.dte_ppv_m,
+            s.dte_kurtosis
         );
     }
     Ok(0)

@@ -165,29 +165,34 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     if json_out {
         print_json(&out);
     } else {
-        println!("{}  ({})", geo.spec.name, args.gear.display());
-        println!(
+        outln!("{}  ({})", geo.spec.name, args.gear.display());
+        outln!(
             "  contact ratio {:.4}, operating pressure angle {:.4} deg, centre distance {:.4} mm",
             geo.contact_ratio,
             deg_from_rad(geo.operating_pressure_angle_rad),
             geo.centre_distance_m * 1e3
         );
-        println!(
+        outln!(
             "  mesh stiffness over {} positions ({} mesh period(s)), load {:.1} N ({load_source}):",
             curve.points.len(),
             curve.mesh_periods,
             load_n
         );
-        println!(
+        outln!(
             "    mean {:.4e}  std {:.4e}  min {:.4e}  max {:.4e} N/m",
-            summary.mean_n_per_m, summary.std_n_per_m, summary.min_n_per_m, summary.max_n_per_m
+            summary.mean_n_per_m,
+            summary.std_n_per_m,
+            summary.min_n_per_m,
+            summary.max_n_per_m
         );
-        println!(
+        outln!(
             "    single-pair maximum {:.4e} N/m; ISO 6336-1 Method B: c_ga b {:.4e}, c' b {:.4e} N/m",
-            single_max, iso.mesh_n_per_m, iso.single_n_per_m
+            single_max,
+            iso.mesh_n_per_m,
+            iso.single_n_per_m
         );
         if let Some(p) = &args.out {
-            println!("  curve written to {}", p.display());
+            outln!("  curve written to {}", p.display());
         }
     }
     Ok(0)

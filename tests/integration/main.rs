@@ -3,6 +3,7 @@
 mod baseline_flags;
 mod cli;
 mod cli_layout;
+mod closed_pipe;
 mod compare;
 mod compare_cli;
 mod dashboards;

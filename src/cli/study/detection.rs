@@ -53,7 +53,7 @@ pub(crate) fn run(scenario: &Path, scale: f64, fleet_logs: u32, json_out: bool) 
     bar.finish_and_clear();
     let study = study?;
     for s in &study.skipped {
-        eprintln!("error: {s}");
+        errln!("error: {s}");
     }
     say_warnings(&study.warnings);
     let limit_mm = study.crack_range_mm;
@@ -114,29 +114,30 @@ pub(crate) fn run(scenario: &Path, scale: f64, fleet_logs: u32, json_out: bool) 
             "logs": logs_json,
         }));
     } else {
-        println!(
+        outln!(
             "pinion crack range {limit_mm:.2} mm (half: {half:.2} mm); baseline from {} healthy logs ({} windows)",
-            study.fleet_logs, baseline.windows
+            study.fleet_logs,
+            baseline.windows
         );
-        print!("| class | logs | flagged |");
+        out!("| class | logs | flagged |");
         for f in FINDINGS {
-            print!(" {} |", f.name());
+            out!(" {} |", f.name());
         }
-        println!();
-        println!("|---|---|---|{}", "---|".repeat(FINDINGS.len()));
+        outln!();
+        outln!("|---|---|---|{}", "---|".repeat(FINDINGS.len()));
         for c in CLASSES {
             let (fl, total) = flagged.get(c).copied().unwrap_or((0, 0));
-            print!(
+            out!(
                 "| {c} | {total} | {fl} ({:.0} %) |",
                 100.0 * fl as f64 / total.max(1) as f64
             );
             for f in FINDINGS {
-                print!(
+                out!(
                     " {} |",
                     confusion.get(&(*c, f.name())).copied().unwrap_or(0)
                 );
             }
-            println!();
+            outln!();
         }
     }
     Ok(0)

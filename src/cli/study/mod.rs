@@ -224,16 +224,16 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         print_json(&json!({ "gear_file": args.gear.display().to_string(), "rows": rows }));
         return Ok(0);
     }
-    println!(
+    outln!(
         "Seed 000 shift study for {} (load 200 N/mm, {} positions per mesh period)",
         args.gear.display(),
         args.positions
     );
-    println!();
-    println!(
+    outln!();
+    outln!(
         "| case | x1 | x2 | e_a | mean (1e9 N/m) | std (1e8 N/m) | seed mean | seed std | mean vs seed | ISO c_ga b (1e9 N/m) | mean vs ISO |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|---|---|---|---|---|---|");
     let f = |v: &serde_json::Value, scale: f64| {
         v.as_f64()
             .map_or("-".to_string(), |x| format!("{:.3}", x / scale))
@@ -247,7 +247,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             _ => "-".into(),
         };
         let status = r["status"].as_str().unwrap_or("");
-        println!(
+        outln!(
             "| {} | {} | {} | {:.4} | {} | {} | {} | {} | {} | {:.3} | {} |",
             r["case"].as_str().unwrap_or(""),
             r["pinion_shift"],
@@ -269,7 +269,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     for r in &rows {
         let status = r["status"].as_str().unwrap_or("");
         if status != "ok" {
-            println!("\n{}: {}", r["case"].as_str().unwrap_or(""), status);
+            outln!("\n{}: {}", r["case"].as_str().unwrap_or(""), status);
         }
     }
     Ok(0)
@@ -304,13 +304,13 @@ fn iso_panel(args: &Args, json_out: bool) -> CliResult<i32> {
         print_json(&json!({ "rows": rows }));
         return Ok(0);
     }
-    println!(
+    outln!(
         "| pair | e_a | mean (1e9 N/m) | ISO c_ga b | mean/ISO | single max (1e9 N/m) | ISO c' b | single/ISO |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|---|---|---|");
     for r in &rows {
         let g = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
-        println!(
+        outln!(
             "| {} | {:.3} | {:.4} | {:.4} | {:.3} | {:.4} | {:.4} | {:.3} |",
             r["pair"].as_str().unwrap_or(""),
             g("contact_ratio"),
@@ -453,15 +453,15 @@ fn dynamics_table(args: &Args, json_out: bool) -> CliResult<i32> {
         print_json(&json!({ "rows": rows, "order": ["rms", "sra", "ppv", "kurtosis"] }));
         return Ok(0);
     }
-    println!(
+    outln!(
         "Seed 000 Table 2: relative change (%) against x1 = 0 of RMS / SRA / PPV / KV of the DTE"
     );
-    println!("(1000 rpm, 3000 N m on the gear, no friction, 20 kHz, 0.1-0.3 s)");
-    println!();
-    println!(
+    outln!("(1000 rpm, 3000 N m on the gear, no friction, 20 kHz, 0.1-0.3 s)");
+    outln!();
+    outln!(
         "| x1 | zeta | DTE incl. mean: RMS SRA PPV KV | fluctuation: RMS SRA PPV KV | seed: RMS SRA PPV KV |"
     );
-    println!("|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|");
     let f = |v: &serde_json::Value| {
         v.as_array().map_or(String::new(), |a| {
             a.iter()
@@ -471,7 +471,7 @@ fn dynamics_table(args: &Args, json_out: bool) -> CliResult<i32> {
         })
     };
     for r in &rows {
-        println!(
+        outln!(
             "| {} | {} | {} | {} | {} |",
             r["pinion_shift"],
             r["damping_ratio"],
