@@ -11,6 +11,7 @@ mod output;
 mod baseline;
 mod common;
 mod compare;
+mod datasets;
 mod demo;
 mod features;
 mod generate;
@@ -42,7 +43,8 @@ gearcm features healthy.mcap --out features.parquet\n  \
 gearcm baseline features.parquet --out baseline.json\n  \
 gearcm compare run.mcap --baseline baseline.json --out flags.parquet --fail-on danger\n  \
 gearcm report run.mcap --baseline baseline.json --out report.html\n  \
-gearcm demo"
+gearcm demo\n  \
+gearcm datasets export my-datasets"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -75,6 +77,8 @@ enum Command {
     Report(report::Args),
     /// The whole pipeline on the bundled defaults: fleet, baseline, compare, report.
     Demo(demo::Args),
+    /// The bundled gear files, scenarios and sweeps: `export DIR` writes them out.
+    Datasets(datasets::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -107,6 +111,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => compare::run(args, cli.json),
         Command::Report(args) => report::run(args, cli.json),
         Command::Demo(args) => demo::run(args, cli.json),
+        Command::Datasets(args) => datasets::run(args, cli.json),
     };
     let code = match result {
         Ok(code) => code,

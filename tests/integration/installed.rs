@@ -1,7 +1,7 @@
 //! gearcm away from its checkout: the datasets compiled into the binary (`gearcm demo` from
 //! any directory) and `gearcm datasets export`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::support::json;
@@ -22,6 +22,26 @@ fn empty_dir(name: &str) -> PathBuf {
         dir.display()
     );
     dir
+}
+
+/// Names of the files under `dir`, relative to it, `/`-separated, sorted.
+fn files_under(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let rel = path.strip_prefix(dir).unwrap();
+                let parts: Vec<&str> = rel.iter().map(|p| p.to_str().unwrap()).collect();
+                out.push(parts.join("/"));
+            }
+        }
+    }
+    out.sort();
+    out
 }
 
 /// `gearcm demo` run by an installed binary from an empty directory outside the checkout
@@ -78,5 +98,81 @@ fn demo_runs_from_an_empty_directory_with_an_installed_binary() {
     }
     assert_eq!(j["analysis_logs"].as_array().unwrap().len(), expect.len());
     std::fs::remove_dir_all(bin.parent().unwrap()).unwrap();
+    std::fs::remove_dir_all(&cwd).unwrap();
+}
+
+/// `gearcm datasets export DIR` writes exactly the files of `datasets/`, byte for byte, refuses
+/// to overwrite them without `--force`, and the exported scenarios find their gear files.
+#[test]
+fn datasets_export_writes_the_datasets_folder() {
+    let gearcm = || Command::new(env!("CARGO_BIN_EXE_gearcm"));
+    let cwd = empty_dir("export");
+    let o = gearcm()
+        .current_dir(&cwd)
+        .args(["datasets", "export", "mine", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let datasets = root().join("datasets");
+    let names = files_under(&datasets);
+    assert_eq!(files_under(&cwd.join("mine")), names);
+    for name in &names {
+        assert_eq!(
+            std::fs::read(cwd.join("mine").join(name)).unwrap(),
+            std::fs::read(datasets.join(name)).unwrap(),
+            "{name}"
+        );
+    }
+    let listed: Vec<String> = json(&o)["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    let expected: Vec<String> = names.iter().map(|n| format!("mine/{n}")).collect();
+    assert_eq!(listed, expected);
+
+    // Again: every file exists, so nothing is written and the error names one and --force.
+    let mine = cwd.join("mine/sweeps/small.toml");
+    std::fs::write(&mine, "# my own sweep\n").unwrap();
+    let o = gearcm()
+        .current_dir(&cwd)
+        .args(["datasets", "export", "mine"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("mine/gears/fzg-c-16-24.toml"), "{stderr}");
+    assert!(stderr.contains("--force"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "# my own sweep\n");
+    let o = gearcm()
+        .current_dir(&cwd)
+        .args(["datasets", "export", "mine", "--force"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read(&mine).unwrap(),
+        std::fs::read(datasets.join("sweeps/small.toml")).unwrap()
+    );
+
+    // The exported scenario names its gear file by "../gears/...": it resolves in the copy.
+    let o = gearcm()
+        .current_dir(&cwd)
+        .args([
+            "simulate",
+            "--scenario",
+            "mine/scenarios/seed000-healthy.toml",
+            "--duration-s",
+            "0.2",
+            "--out",
+            "healthy.mcap",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(cwd.join("healthy.mcap").is_file());
     std::fs::remove_dir_all(&cwd).unwrap();
 }
