@@ -11,7 +11,7 @@
 //! - `seed000_mesh_table_10s_50khz`: the chain `gearcm simulate` runs on
 //!   `datasets/scenarios/seed000-healthy.toml` (potential-energy [`MeshTable`] of
 //!   `datasets/gears/spur-22-133.toml`, built with the same constructors as
-//!   `src/cli/simulate.rs`): the simulator alone (default and previous integrator), all channels (housing acceleration through the
+//!   `src/pipeline/simulate.rs`): the simulator alone (default and previous integrator), all channels (housing acceleration through the
 //!   transfer path with noise, tacho train, DTE, mesh force), and all channels written to an
 //!   MCAP log in the temporary directory. The table and the log's set-up are built inside each
 //!   iteration, as in the command.

@@ -264,7 +264,7 @@ fn every_dashboard_path_names_a_topic_and_field_gearcm_writes() {
     write_sample_log(&path, &DASHBOARD_CHANNELS);
     let written = read_log(&path);
 
-    // Topics of a simulate log (src/cli/simulate.rs adds exactly these) and the fields of their
+    // Topics of a simulate log (src/pipeline/simulate.rs adds exactly these) and the fields of their
     // message, from the descriptor the vibration log carries as its schema.
     let descriptor = schema::file_descriptor_set();
     let block_fields: BTreeMap<String, bool> = descriptor.file[0].message_type[0]
