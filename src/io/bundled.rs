@@ -149,42 +149,6 @@ pub fn export(dir: &Path, overwrite: bool) -> Result<Vec<PathBuf>, ExportError> 
 mod tests {
     use super::*;
 
-    /// Names of the files under `dir`, relative to it, `/`-separated, sorted.
-    fn files_under(dir: &Path) -> Vec<String> {
-        let mut out = Vec::new();
-        let mut stack = vec![dir.to_path_buf()];
-        while let Some(d) = stack.pop() {
-            for entry in std::fs::read_dir(&d).unwrap() {
-                let path = entry.unwrap().path();
-                if path.is_dir() {
-                    stack.push(path);
-                } else {
-                    let rel = path.strip_prefix(dir).unwrap();
-                    let parts: Vec<&str> = rel.iter().map(|p| p.to_str().unwrap()).collect();
-                    out.push(parts.join("/"));
-                }
-            }
-        }
-        out.sort();
-        out
-    }
-
-    #[test]
-    fn the_bundle_is_exactly_the_datasets_folder() {
-        // The reference is the source tree itself: a file added to or removed from datasets/
-        // without the list above changing fails here.
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(ROOT);
-        let names: Vec<&str> = FILES.iter().map(|(n, _)| *n).collect();
-        assert_eq!(names, files_under(&dir));
-        for (name, text) in FILES {
-            assert_eq!(
-                *text,
-                std::fs::read_to_string(dir.join(name)).unwrap(),
-                "{name}"
-            );
-        }
-    }
-
     #[test]
     fn export_refuses_existing_files_unless_overwriting() {
         let dir = std::env::temp_dir().join(format!("gearcm-bundle-export-{}", std::process::id()));
@@ -198,7 +162,8 @@ mod tests {
             other => panic!("expected Exists, got {other:?}"),
         }
         // Refused before writing: the folder holds only the user's file.
-        assert_eq!(files_under(&dir), ["sweeps/small.toml"]);
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        assert_eq!(std::fs::read_dir(dir.join("sweeps")).unwrap().count(), 1);
         assert_eq!(std::fs::read_to_string(&own).unwrap(), "mine");
         let written = export(&dir, true).unwrap();
         assert_eq!(written.len(), FILES.len());

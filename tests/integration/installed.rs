@@ -1,10 +1,10 @@
 //! gearcm away from its checkout: the datasets compiled into the binary (`gearcm demo` from
 //! any directory) and `gearcm datasets export`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
-use crate::support::json;
+use crate::support::{files_under, json};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -22,26 +22,6 @@ fn empty_dir(name: &str) -> PathBuf {
         dir.display()
     );
     dir
-}
-
-/// Names of the files under `dir`, relative to it, `/`-separated, sorted.
-fn files_under(dir: &Path) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                let rel = path.strip_prefix(dir).unwrap();
-                let parts: Vec<&str> = rel.iter().map(|p| p.to_str().unwrap()).collect();
-                out.push(parts.join("/"));
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 /// `gearcm demo` run by an installed binary from an empty directory outside the checkout
@@ -175,4 +155,20 @@ fn datasets_export_writes_the_datasets_folder() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(cwd.join("healthy.mcap").is_file());
     std::fs::remove_dir_all(&cwd).unwrap();
+}
+
+#[test]
+fn the_bundle_is_exactly_the_datasets_folder() {
+    // The reference is the source tree itself: a file added to or removed from datasets/
+    // without the list in io/bundled.rs changing fails here.
+    let dir = root().join("datasets");
+    let names: Vec<&str> = gearcm::io::bundled::FILES.iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, files_under(&dir));
+    for (name, text) in gearcm::io::bundled::FILES {
+        assert_eq!(
+            *text,
+            std::fs::read_to_string(dir.join(name)).unwrap(),
+            "{name}"
+        );
+    }
 }
