@@ -5,9 +5,9 @@
 //! ends that stream's output quietly and the command runs on to its usual exit status (0, or 1
 //! for a `compare` flag at or above `--fail-on`): every file it writes is still written, the
 //! reader chose to stop reading, and a script with `set -o pipefail` keeps the verdict of
-//! `compare`. (ripgrep also ends quietly with its usual status on a closed pipe; dying of
-//! SIGPIPE, status 141 in a shell, is the other convention, but it would make gearcm's 0/1/2
-//! depend on how much of the output the reader wanted.)
+//! `compare`. (ripgrep likewise exits quietly with 0 on a closed pipe; dying of SIGPIPE,
+//! status 141 in a shell, is the other convention, but it would make gearcm's 0/1/2 depend on
+//! how much of the output the reader wanted.)
 //!
 //! Any other failure to write standard output (a full disk behind `> out.txt`) loses output
 //! that was asked for: it is remembered, and [`stdout_error`] lets `main` turn it into exit 2.
