@@ -2,11 +2,16 @@
 //!
 //! Exit codes: 0 ok, 1 `compare` found a flag at or above `--fail-on`, 2 an error (a one-line
 //! reason on stderr naming the file and the value). With `--json` a command prints exactly one
-//! JSON object on stdout; logs and progress go to stderr.
+//! JSON object on stdout; logs and progress go to stderr. Commands print through [`output`]
+//! (`outln!`, `errln!`), so a reader that closes the pipe early ends the output quietly.
+
+#[macro_use]
+mod output;
 
 mod baseline;
 mod common;
 mod compare;
+mod datasets;
 mod demo;
 mod features;
 mod generate;
@@ -14,6 +19,8 @@ mod report;
 mod simulate;
 mod stiffness;
 mod study;
+
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
@@ -36,7 +43,8 @@ gearcm features healthy.mcap --out features.parquet\n  \
 gearcm baseline features.parquet --out baseline.json\n  \
 gearcm compare run.mcap --baseline baseline.json --out flags.parquet --fail-on danger\n  \
 gearcm report run.mcap --baseline baseline.json --out report.html\n  \
-gearcm demo"
+gearcm demo\n  \
+gearcm datasets export my-datasets"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -69,6 +77,8 @@ enum Command {
     Report(report::Args),
     /// The whole pipeline on the bundled defaults: fleet, baseline, compare, report.
     Demo(demo::Args),
+    /// The bundled gear files, scenarios and sweeps: `export DIR` writes them out.
+    Datasets(datasets::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -76,12 +86,20 @@ pub(crate) type CliResult<T> = Result<T, anyhow::Error>;
 
 /// Prints a JSON object on stdout (the one line `--json` promises).
 pub(crate) fn print_json(value: &serde_json::Value) {
-    println!("{value}");
+    outln!("{value}");
 }
 
-/// Runs the command line and returns the process exit code.
-pub fn main() -> i32 {
-    let cli = Cli::parse();
+/// Runs the command line and returns the process exit status.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version (status 0) or a usage error (status 2). A closed pipe under
+            // `gearcm --help | head -1` is nothing to report.
+            let _ = e.print();
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
     init_tracing(cli.verbose);
     let result = match &cli.command {
         Command::Stiffness(args) => stiffness::run(args, cli.json),
@@ -93,8 +111,9 @@ pub fn main() -> i32 {
         Command::Compare(args) => compare::run(args, cli.json),
         Command::Report(args) => report::run(args, cli.json),
         Command::Demo(args) => demo::run(args, cli.json),
+        Command::Datasets(args) => datasets::run(args, cli.json),
     };
-    match result {
+    let code = match result {
         Ok(code) => code,
         Err(e) => {
             // One line: the chain of contexts, outermost first.
@@ -103,10 +122,15 @@ pub fn main() -> i32 {
                 .map(|c| c.to_string())
                 .collect::<Vec<_>>()
                 .join(": ");
-            eprintln!("error: {}", msg.replace('\n', " "));
+            errln!("error: {}", msg.replace('\n', " "));
             2
         }
+    };
+    if let Some(e) = output::stdout_error() {
+        errln!("error: writing the standard output: {e}");
+        return ExitCode::from(2);
     }
+    ExitCode::from(u8::try_from(code).unwrap_or(2))
 }
 
 fn init_tracing(verbose: u8) {
