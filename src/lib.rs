@@ -74,5 +74,7 @@ pub mod stiffness;
 pub mod io;
 pub mod pipeline;
 
+pub mod validation;
+
 /// The version written into every generated file's metadata.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

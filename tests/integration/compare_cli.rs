@@ -340,40 +340,83 @@ fn demo_runs_the_whole_pipeline_and_tells_the_classes_apart() {
     assert_eq!(j["analysis_logs"].as_array().unwrap().len(), expect.len());
 }
 
+/// One row of the detection study's Markdown table.
+struct DetectionRow {
+    class: String,
+    logs: f64,
+    flagged: f64,
+    /// (finding, count), in the table's column order.
+    findings: Vec<(String, f64)>,
+}
+
+/// The rows of the detection study's Markdown table.
+fn detection_rows(table: &str) -> Vec<DetectionRow> {
+    let cells = |l: &str| -> Vec<String> {
+        l.trim()
+            .trim_matches('|')
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect()
+    };
+    let mut lines = table.lines().filter(|l| l.starts_with('|'));
+    let header = cells(lines.next().expect("a table header"));
+    lines
+        .skip(1)
+        .map(|l| {
+            let c = cells(l);
+            let num = |s: &str| s.split_whitespace().next().unwrap().parse::<f64>().unwrap();
+            let findings = header[3..]
+                .iter()
+                .zip(&c[3..])
+                .map(|(h, v)| (h.clone(), num(v)))
+                .collect();
+            DetectionRow {
+                class: c[0].clone(),
+                logs: num(&c[1]),
+                flagged: num(&c[2]),
+                findings,
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn detection_study_meets_the_acceptance_rates() {
     // The acceptance criteria: at least 95 % of logs with a root crack of half the
     // crack range or deeper flagged, at most 2 % of healthy logs, on seeds, noise levels and
     // operating points the baseline never saw (100 healthy and 40 deep-crack logs at --scale 1).
-    let out = tmp("detection");
-    let o = run(&["study", "detection", "--out", s(&out), "--json"]);
+    // The table printed is also the one of the chapter gearcm::validation::detection.
+    let o = run(&["study", "detection"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let j = json(&o);
-    let healthy = j["healthy_flagged_rate"].as_f64().unwrap();
-    let deep = j["deep_crack_flagged_rate"].as_f64().unwrap();
+    let table = String::from_utf8(o.stdout).unwrap();
+    crate::validation_docs::check_block("detection", "study detection", &table);
+    let rows = detection_rows(&table);
+    let row = |class: &str| {
+        rows.iter()
+            .find(|r| r.class == class)
+            .unwrap_or_else(|| panic!("no row {class} in\n{table}"))
+    };
+    let rate = |class: &str| row(class).flagged / row(class).logs;
+    let (healthy, deep) = (rate("healthy"), rate("crack >= half range"));
     assert!(healthy <= 0.02, "healthy flagged {healthy}");
     assert!(deep >= 0.95, "deep cracks flagged {deep}");
     // Cracks, spalls and modification deviations are told apart: each class gets its own
     // finding in at least this share of its logs (bounds of ours on the confusion table, not
-    // the issue's). Spalls: 75 %. With three times the logs (`gearcm study detection --scale
-    // 3`, 60 spalls) the share named `spall` is 77 % for the integrator before the averaged
-    // table (average acceleration, two steps per sample) and 75 % for this one; the 85 % this
-    // test first asked was one lucky draw of 20 (17 of 20). Cracks and modifications: 85 %
-    // (100 % and 98 % at --scale 3).
+    // the issue's). Spalls: 75 %: with three times the logs (`gearcm study detection --scale
+    // 3`, 60 spalls) the share named `spall` is 75 %, while one draw of 20 can give 17 of 20,
+    // so a bound of 85 % would pass by luck. Cracks and modifications: 85 % (100 % and 98 % at
+    // --scale 3).
     for (class, finding, share) in [
         ("crack >= half range", "root_crack", 0.85),
         ("spall", "spall", 0.75),
         ("modification", "modification_deviation", 0.85),
     ] {
-        let c = j["classes"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|c| c["class"] == class)
-            .unwrap();
-        let n = c["logs"].as_f64().unwrap();
-        let right = c["findings"][finding].as_f64().unwrap();
-        assert!(right / n >= share, "{class}: {c}");
+        let r = row(class);
+        let n = r.logs;
+        let right = r.findings.iter().find(|f| f.0 == finding).unwrap().1;
+        assert!(
+            right / n >= share,
+            "{class}: {right} of {n} named {finding}"
+        );
     }
-    let _ = std::fs::remove_dir_all(&out);
 }

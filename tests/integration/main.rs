@@ -24,4 +24,5 @@ mod stiffness;
 mod support;
 mod sweep_faults;
 mod tolerance;
+mod validation_docs;
 mod warnings_once;
