@@ -19,7 +19,7 @@ fn tmp(name: &str) -> PathBuf {
 
 #[test]
 fn stiffness_json_has_the_interface_keys() {
-    // INTERFACE.md: the keys `gearcm stiffness --json` must print.
+    // The public interface (README `gearcm stiffness`): the keys `--json` must print.
     let out = gearcm()
         .current_dir(root())
         .args([

@@ -4,7 +4,7 @@
 //! files were generated (so they can never drift from the writer's topic names); the analysis
 //! log this test writes and reads back with the mcap crate's own reader (every message path of
 //! the dashboards must name a topic and a field found in it); the vibration topics of the
-//! simulate writer (`/vibration/<sensor>`, `/tacho`, `/dte`, `/mesh_force`, INTERFACE.md) with
+//! simulate writer (`/vibration/<sensor>`, `/tacho`, `/dte`, `/mesh_force`, README `gearcm simulate`) with
 //! the field names of the `gearcm.VibrationBlock` descriptor; the bundled scenarios
 //! (`datasets/scenarios/*.toml`, `signal.sensor`); the panel types and `foxglove.Log` schema
 //! name the viewers' sources accept (quoted where used); closed forms for log times
@@ -248,7 +248,7 @@ fn dashboard_channels_are_the_sensors_of_the_bundled_scenarios() {
     assert!(!sensors.is_empty(), "no scenario found");
     let shown: BTreeSet<String> = DASHBOARD_CHANNELS.iter().map(|s| s.to_string()).collect();
     assert_eq!(shown, sensors);
-    // The features plotted are columns of the feature table (INTERFACE.md).
+    // The features plotted are columns of the feature table (README `gearcm features`).
     for name in DASHBOARD_FEATURES {
         assert!(
             WindowFeatures::COLUMNS.iter().any(|c| c.name == name),
@@ -677,7 +677,7 @@ fn log_times_values_and_metadata_are_as_written() {
     assert_eq!(meta["kind"], "analysis");
     assert_eq!(meta["baseline"], "b");
 
-    // lz4 chunks (INTERFACE.md: zstd or lz4 chunks with a summary section).
+    // lz4 chunks (the log contract: zstd or lz4 chunks with a summary section).
     let bytes = std::fs::read(&path).unwrap();
     let mut compressions = BTreeSet::new();
     for record in mcap::read::LinearReader::new(&bytes).unwrap() {

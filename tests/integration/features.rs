@@ -1122,7 +1122,7 @@ fn invalid_inputs_are_rejected_with_their_values() {
 
 #[test]
 fn columns_cover_the_interface_feature_table() {
-    // /work/shared/INTERFACE.md, "Feature table": the feature columns that must exist.
+    // The public interface (README, `gearcm features` columns): the feature columns that must exist.
     let required = [
         "rms",
         "sra",

@@ -6,10 +6,10 @@
 //! below).
 //!
 //! The real-data test runs only when `GEARCM_GFD_DIR` names a folder of the GFD `*.csv.gz`
-//! files (on this project's machines `/work/shared/datasets/gfd`; elsewhere: the "Gearbox Fault
-//! Diagnosis Data" set on OpenEI, or `datasets/gfd/` of the MIT-licensed GitHub repository
-//! kokikwbt/predictive-maintenance), e.g.
-//! `GEARCM_GFD_DIR=/work/shared/datasets/gfd cargo test --test integration features_cli::`.
+//! files (the NREL/OpenEI "Gearbox Fault Diagnosis Data" set, also on Kaggle as
+//! brjapon/gearbox-fault-diagnosis, or `datasets/gfd/` of the MIT-licensed GitHub repository
+//! kokikwbt/predictive-maintenance; `.ci/run` sets the variable), e.g.
+//! `GEARCM_GFD_DIR=path/to/gfd cargo test --test integration features_cli::`.
 
 use std::collections::HashMap;
 use std::fs::File;
@@ -182,7 +182,7 @@ fn parquet_table_has_the_interface_columns() {
         .iter()
         .map(|n| n.to_string())
         .collect();
-    // INTERFACE.md, "Feature table": the columns that must exist.
+    // The public interface (README, `gearcm features` columns): the columns that must exist.
     for c in [
         "file",
         "channel",
@@ -489,9 +489,8 @@ fn mcap_without_vibration_channel_names_the_topics() {
 
 #[test]
 fn gfd_real_data_opt_in() {
-    // Opt-in: set GEARCM_GFD_DIR (see the module docs); without it there is nothing to read.
-    let Ok(dir) = std::env::var("GEARCM_GFD_DIR") else {
-        eprintln!("GEARCM_GFD_DIR not set: GFD real-data test skipped");
+    // Opt-in outside CI: GEARCM_GFD_DIR (see the module docs); CI sets it and fails without it.
+    let Some(dir) = crate::support::gfd_dir("features_cli::gfd_real_data_opt_in") else {
         return;
     };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
@@ -500,7 +499,7 @@ fn gfd_real_data_opt_in() {
         .filter(|p| p.to_string_lossy().ends_with(".csv.gz"))
         .collect();
     files.sort();
-    assert!(!files.is_empty(), "no *.csv.gz in {dir}");
+    assert!(!files.is_empty(), "no *.csv.gz in {}", dir.display());
     let out_dir = tmp_dir("gfd");
     let out_path = out_dir.join("gfd.parquet");
     let mut args: Vec<&std::ffi::OsStr> = vec!["features".as_ref()];

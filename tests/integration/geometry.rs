@@ -30,7 +30,7 @@ fn involute_inverse_round_trips() {
 
 #[test]
 fn seed_pair_matches_hand_computed_geometry() {
-    // Reference: REFERENCES.md section 1 formulas evaluated by hand for seed 000 Table 1
+    // Reference: the involute geometry of ISO 21771:2007 evaluated by hand for seed 000 Table 1
     // (z 22/133, m 5, h_a* 1.1, c* 0.25, x = 0): a = 387.5 mm, r_a1 = 60.5, r_f1 = 48.25,
     // r_b1 = 55 cos 20 = 51.6831 mm, e_a = (31.450 + 128.921 - 132.532) / 14.7607 = 1.8859.
     let p = build(seed_000_pair());
@@ -78,7 +78,7 @@ fn operating_pitch_circles_have_no_backlash() {
 
 #[test]
 fn contact_ratio_rises_with_negative_and_falls_with_positive_pinion_shift() {
-    // Geometry formula (REFERENCES.md section 1): the seed 000 study, x1 = -0.5..0.5.
+    // Geometry formula (ISO 21771:2007 contact ratio): the seed 000 study, x1 = -0.5..0.5.
     let mut prev = f64::INFINITY;
     for i in -5..=5 {
         let x1 = i as f64 / 10.0;
@@ -90,7 +90,7 @@ fn contact_ratio_rises_with_negative_and_falls_with_positive_pinion_shift() {
             assert!((p.contact_ratio - e).abs() < 1e-12);
         }
     }
-    // REFERENCES.md: "seed 000 pair with x1 = -0.5 gives about 2.06".
+    // The contact-ratio formula by hand for the seed 000 pair at x1 = -0.5: about 2.06.
     let e = nominal_contact_ratio(&seed_000_pair().with_shifts(Some(-0.5), None));
     assert!((e - 2.06).abs() < 0.005, "{e}");
 }
@@ -114,8 +114,8 @@ fn seed_pair_at_negative_half_shift_is_tip_interference() {
 
 #[test]
 fn root_circle_falls_below_base_circle_up_to_41_teeth() {
-    // REFERENCES.md: root below base for z < 2 (h_a* + c* - x) / (1 - cos a): z <= 41 for
-    // x = 0, h_a* = 1, c* = 0.25, 20 degrees.
+    // The root circle r_f = r - m (h_a* + c* - x) lies below the base circle r cos a for
+    // z < 2 (h_a* + c* - x) / (1 - cos a): z <= 41 for x = 0, h_a* = 1, c* = 0.25, 20 degrees.
     let limit = 2.0 * 1.25 / (1.0 - rad_from_deg(20.0).cos());
     assert!((41.0..42.0).contains(&limit));
     for z in [20u32, 41, 42, 60] {
@@ -130,7 +130,7 @@ fn root_circle_falls_below_base_circle_up_to_41_teeth() {
 
 #[test]
 fn undercut_follows_the_rack_formula() {
-    // REFERENCES.md: a rack cutter undercuts for z < 2 (h_a* - x) / sin^2 a (17.1 at x = 0).
+    // A rack cutter undercuts (ISO 21771:2007) for z < 2 (h_a* - x) / sin^2 a (17.1 at x = 0).
     for (z, x, expected) in [
         (16u32, 0.0, true),
         (18, 0.0, false),

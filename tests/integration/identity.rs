@@ -5,7 +5,8 @@
 //! bundled sweep (`generate`: logs and `labels.parquet`), `features` over those logs,
 //! `baseline` from healthy feature tables and from the model (`--model`), `compare` (flag
 //! tables and analysis logs), `report`, `demo`, the stiffness commands of the README, the
-//! `study iso` and `study shift` tables, and the README's GFD commands. It then compares the
+//! `study iso` and `study shift` tables, and the GFD commands of the chapter
+//! `gearcm::validation::gfd` (formerly in the README). It then compares the
 //! sha256 of every file written with [`REFERENCE`].
 //!
 //! All paths given to the binary are relative to the work directory, so the `file` columns,
@@ -224,7 +225,7 @@ fn stages(gfd: bool) -> Vec<Stage> {
             "features/small-gear-0.5s.csv",
         );
         if gfd {
-            // README "Real data: GFD": splits A and B.
+            // The GFD chapter (gearcm::validation::gfd): splits A and B.
             v.push(step(&[
                 "baseline",
                 "gfd/h30hz0.csv",

@@ -1,6 +1,6 @@
 //! MCAP log I/O (`gearcm::io::mcap`) and atomic output (`gearcm::io::atomic`).
 //!
-//! Expected values come from the public interface (`INTERFACE.md`: topics, schema name, 1,024 to
+//! Expected values come from the public interface (gearcm's log contract, README `gearcm simulate`: topics, schema name, 1,024 to
 //! 8,192 samples a message, log_time = time of the first sample, metadata keys), closed forms
 //! (sample times n / f_s), the protobuf encoding specification (hand-encoded bytes), the samples
 //! the test itself wrote (round trips are identities), and the official Python `mcap` reader
@@ -178,7 +178,7 @@ fn block_lens(dir: &Path, block_len: usize, n: usize) -> Vec<usize> {
 #[test]
 fn block_lengths_stay_within_interface_limits() {
     let dir = test_dir("block_lengths");
-    // INTERFACE.md: "1,024 to 8,192 samples a message", for every block including the last.
+    // The log contract: 1,024 to 8,192 samples a message, for every block including the last.
     for block_len in [1024, 3000, 4096, 7168, 7169, 8192] {
         for n in [
             1024, 1025, 4095, 4096, 5119, 5120, 8192, 8193, 16_383, 50_000, 100_017,
@@ -294,7 +294,7 @@ fn metadata_record_holds_the_interface_keys() {
 
     let reader = LogReader::open(&path).unwrap();
     assert_eq!(reader.metadata(), Some(&written));
-    // INTERFACE.md: a record named `gearcm` with at least label, seed, gear, gearcm_version.
+    // The log contract (README `gearcm simulate`): a record named `gearcm` with at least label, seed, gear, gearcm_version.
     let record = &reader.metadata_records()["gearcm"];
     assert_eq!(record["label"], "root_crack");
     assert_eq!(record["seed"], "18446744073709551615"); // u64::MAX = 2^64 - 1
@@ -798,7 +798,7 @@ fn proto_text_matches_descriptor() {
     assert_eq!(file.package(), package);
     assert_eq!(file.message_type.len(), 1);
     let descriptor = &file.message_type[0];
-    // The schema name of INTERFACE.md is package.message.
+    // The log contract's schema name is package.message.
     assert_eq!(format!("{package}.{message}"), "gearcm.VibrationBlock");
     assert_eq!(descriptor.name(), message);
     assert_eq!(descriptor.field.len(), fields.len());
@@ -822,7 +822,7 @@ fn proto_text_matches_descriptor() {
         // No explicit options: in proto3 a repeated float is packed by default.
         assert!(field.options.is_none());
     }
-    // INTERFACE.md's minimum fields, as the text declares them.
+    // The log contract's minimum fields, as the text declares them.
     let declared: Vec<(&str, &str)> = fields
         .iter()
         .map(|(l, t, n, _)| {
@@ -991,7 +991,7 @@ fn python_reader_reads_gearcm_log() {
     );
     let seen: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
 
-    // INTERFACE.md: lz4 (or zstd) chunks with a summary section; CRCs checked by the reader.
+    // The log contract: lz4 (or zstd) chunks with a summary section; CRCs checked by the reader.
     assert_eq!(seen["chunk_compressions"], serde_json::json!(["lz4"]));
     assert_eq!(seen["summary_crc"]["present"], true);
     assert_eq!(seen["summary_crc"]["matches"], true);

@@ -56,7 +56,7 @@ fn simulate_json_has_the_interface_keys_and_quasi_static_mean() {
         &log,
         &["--duration-s", "0.5"],
     ));
-    // INTERFACE.md: the keys `simulate --json` must print.
+    // The public interface (README `gearcm simulate`): the keys `simulate --json` must print.
     for key in [
         "samples",
         "sample_rate_hz",

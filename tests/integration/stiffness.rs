@@ -97,7 +97,7 @@ fn identical_pair_is_symmetric_about_the_pitch_point() {
 
 #[test]
 fn iso6336_reproduces_the_published_seed_values() {
-    // REFERENCES.md section 3: c_ga b = 1.53e9 N/m for the seed pair (h_a* 1.1, C_B = 0.925)
+    // ISO 6336-1:2006 Method B (c', C_B, c_ga = c' (0.75 e_a + 0.25)): c_ga b = 1.53e9 N/m for the seed pair (h_a* 1.1, C_B = 0.925)
     // and 1.50e9 with h_a* = 1.0. Tolerance: the published values have 3 digits (0.5e7).
     let p = PairGeometry::new(seed_000_pair()).unwrap().0;
     let iso = iso6336::method_b(&p);
@@ -115,7 +115,7 @@ fn iso6336_reproduces_the_published_seed_values() {
 
 #[test]
 fn mean_and_single_stiffness_lie_within_the_iso_band() {
-    // ISO 6336-1 Method B (REFERENCES.md section 3) is a cross-check, not an oracle:
+    // ISO 6336-1:2006 Method B is an empirical cross-check, not an oracle:
     // potential-energy means run 0-30 % below c_ga in published comparisons, so the band is
     // -30 % / +10 % for the mean against c_ga b and for the single-pair maximum against c' b.
     for spec in gearcm::geometry::examples::iso_panel() {

@@ -14,7 +14,7 @@ tests/data/features/reference.json. The latter also holds, under "gear_windows",
 feature set of the gear signal per window from the numpy/scipy re-implementation in
 features_bench.py (imported from this folder).
 
-Definitions (gearcm docs, REFERENCES.md section 5):
+Definitions (gearcm docs, features module; FM0/FM4/NA4 after Stewart 1977 and Zakrajsek 1993):
   rms = sqrt(mean x^2); sra = mean(sqrt|x|)^2; ppv = max - min; peak = max|x|;
   crest = peak/rms; kurtosis = scipy.stats.kurtosis(x, fisher=False, bias=True);
   skewness = scipy.stats.skew(x, bias=True); shape = rms/mean|x|; impulse = peak/mean|x|;
