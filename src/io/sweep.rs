@@ -53,7 +53,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::fault::{FAULT_KINDS, FaultConfig, FaultSpecError};
-use super::scenario::{LoadedScenario, RunRequest, ScenarioError, load_scenario};
+use super::scenario::{LoadedScenario, RunRequest, ScenarioError, load_scenario_from};
+use super::source::{Source, relative_to};
 use crate::geometry::{Member, Relief};
 
 /// The fault kind of a sweep that adds no fault.
@@ -228,25 +229,28 @@ pub struct SweepPlan {
 
 /// Reads a sweep file and its base scenario into a checked plan.
 pub fn load_sweep(path: &Path) -> Result<SweepPlan, SweepError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SweepError::Read {
+    load_sweep_from(Source::Files, path)
+}
+
+/// Reads a sweep file of `source` (the file system or the bundled datasets) and its base
+/// scenario, from the same source, into a [`SweepPlan`].
+pub fn load_sweep_from(source: Source, path: &Path) -> Result<SweepPlan, SweepError> {
+    let text = source.read_to_string(path).map_err(|e| SweepError::Read {
         path: path.to_path_buf(),
-        source,
+        source: e,
     })?;
-    parse_sweep(&text, path)
+    parse_sweep(source, &text, path)
 }
 
 /// Parses a sweep's text (`path` is used in messages and to resolve `base`) and loads its base
-/// scenario.
-pub fn parse_sweep(text: &str, path: &Path) -> Result<SweepPlan, SweepError> {
+/// scenario from `source`.
+pub fn parse_sweep(source: Source, text: &str, path: &Path) -> Result<SweepPlan, SweepError> {
     let file: SweepFile = toml::from_str(text).map_err(|e| SweepError::Parse {
         path: path.to_path_buf(),
         message: e.to_string().trim_end().replace('\n', " "),
     })?;
-    let base_path = path
-        .parent()
-        .unwrap_or_else(|| Path::new("."))
-        .join(&file.base);
-    let base = load_scenario(&base_path).map_err(|source| SweepError::Base {
+    let base_path = relative_to(path, &file.base);
+    let base = load_scenario_from(source, &base_path).map_err(|source| SweepError::Base {
         path: path.to_path_buf(),
         base: file.base.clone(),
         source: Box::new(source),

@@ -6,8 +6,8 @@
 //! `baseline` from healthy feature tables and from the model (`--model`), `compare` (flag
 //! tables and analysis logs), `report`, `demo`, the stiffness commands of the README, the
 //! `study iso` and `study shift` tables, and the GFD commands of the chapter
-//! `gearcm::validation::gfd` (formerly in the README). It then compares the
-//! sha256 of every file written with [`REFERENCE`].
+//! `gearcm::validation::gfd`. It then compares the sha256 of every file written with
+//! [`REFERENCE`].
 //!
 //! All paths given to the binary are relative to the work directory, so the `file` columns,
 //! the baselines' `sources` and the report's file names do not depend on where the test runs.

@@ -15,6 +15,7 @@ mod features_crack;
 mod geometry;
 mod identity;
 mod in_memory;
+mod installed;
 mod mcap_io;
 mod report;
 mod report_browser;
