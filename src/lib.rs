@@ -8,8 +8,10 @@
 //!
 //! `io` (TOML configs, CSV, Parquet, MCAP) and `cli` sit at the edges. Everything inside the
 //! numeric modules is SI (m, kg, s, N, N/m, rad, Hz); configuration files use engineering units
-//! with a unit suffix on each key (`module_mm`, `speed_rpm`). [`pipeline`] is the one module that
-//! knows the order of the stages; each stage can be run from Rust without the command line.
+//! with a unit suffix on each key (`module_mm`, `speed_rpm`); [`units`] converts between the two.
+//! [`range`] holds the input checks (finite, positive, within a range) the numeric stages share.
+//! [`pipeline`] is the one module that knows the order of the stages; each stage can be run from
+//! Rust without the command line.
 //!
 //! # Quick start
 //!
@@ -66,10 +68,12 @@ pub mod dynamics;
 pub mod features;
 pub mod flags;
 pub mod geometry;
+pub mod range;
 pub mod report;
 pub mod signal;
 pub mod spectrum;
 pub mod stiffness;
+pub mod units;
 
 pub mod io;
 pub mod pipeline;

@@ -9,9 +9,8 @@ use serde::Deserialize;
 
 use super::fault::FaultConfig;
 use super::source::Source;
-use crate::geometry::{
-    GearSpec, LeadCrowning, Material, PairSpec, Relief, RootModel, rad_from_deg,
-};
+use crate::geometry::{GearSpec, LeadCrowning, Material, PairSpec, Relief, RootModel};
+use crate::units::{m_from_mm, m_from_um, rad_from_deg};
 
 /// Why a configuration file cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -230,15 +229,15 @@ impl GearFile {
         }
         let relief = |r: Option<ReliefConfig>| {
             r.map(|r| Relief {
-                amount_m: r.amount_um * 1e-6,
-                length_m: r.length_mm * 1e-3,
+                amount_m: m_from_um(r.amount_um),
+                length_m: m_from_mm(r.length_mm),
                 order: r.order,
             })
         };
         let gear = |g: GearConfig| GearSpec {
             teeth: g.teeth,
             shift_coeff: g.shift_coeff,
-            bore_radius_m: g.bore_radius_mm * 1e-3,
+            bore_radius_m: m_from_mm(g.bore_radius_mm),
             material: Material {
                 youngs_modulus_pa: g.youngs_modulus_pa,
                 poisson_ratio: g.poisson_ratio,
@@ -249,8 +248,8 @@ impl GearFile {
             tip_relief: relief(g.relief),
             root_relief: relief(g.root_relief),
             lead: g.lead.map(|l| LeadCrowning {
-                amount_m: l.amount_um * 1e-6,
-                length_m: l.length_mm.map(|v| v * 1e-3),
+                amount_m: m_from_um(l.amount_um),
+                length_m: l.length_mm.map(m_from_mm),
                 order: l.order,
                 circular_arc: l.circular_arc,
             }),
@@ -266,9 +265,9 @@ impl GearFile {
             .collect::<Result<Vec<_>, _>>()?;
         Ok(PairSpec {
             name: self.name,
-            module_m: self.pair.module_mm * 1e-3,
+            module_m: m_from_mm(self.pair.module_mm),
             pressure_angle_rad: rad_from_deg(self.pair.pressure_angle_deg),
-            face_width_m: self.pair.face_width_mm * 1e-3,
+            face_width_m: m_from_mm(self.pair.face_width_mm),
             addendum_coeff: self.pair.addendum_coeff,
             clearance_coeff: self.pair.clearance_coeff,
             cutter_tip_radius_coeff: self.pair.cutter_tip_radius_coeff,

@@ -1,9 +1,9 @@
 //! Operating profiles: pinion speed (constant or ramp) and load torque (constant or fluctuating).
 
-use std::f64::consts::TAU;
-
 use super::SignalError;
 use crate::dynamics::{Drive, DriveState};
+use crate::range::{non_negative, positive, within};
+use crate::units::{rad_per_s_from_hz, rad_per_s_from_rpm};
 
 /// Pinion speed over time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,29 +63,6 @@ pub struct OperatingProfile {
     ramp_s: f64,
 }
 
-/// rad/s from rpm.
-#[inline]
-pub fn rad_per_s_from_rpm(speed_rpm: f64) -> f64 {
-    speed_rpm * TAU / 60.0
-}
-
-fn finite(name: &'static str, value: f64) -> Result<(), SignalError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(SignalError::NotFinite { name, value })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<(), SignalError> {
-    finite(name, value)?;
-    if value < 0.0 {
-        Err(SignalError::Negative { name, value })
-    } else {
-        Ok(())
-    }
-}
-
 impl OperatingProfile {
     /// Validates and builds a profile. Speeds and torques must be finite and not negative (the
     /// model has no back-flank contact, so the load must not reverse), a ramp lasts a positive
@@ -100,7 +77,9 @@ impl OperatingProfile {
     /// ```
     pub fn new(speed: SpeedProfile, torque: TorqueProfile) -> Result<Self, SignalError> {
         match speed {
-            SpeedProfile::Constant { speed_rpm } => non_negative("pinion speed", speed_rpm)?,
+            SpeedProfile::Constant { speed_rpm } => {
+                non_negative("pinion speed", speed_rpm)?;
+            }
             SpeedProfile::Ramp {
                 start_rpm,
                 end_rpm,
@@ -108,17 +87,13 @@ impl OperatingProfile {
             } => {
                 non_negative("ramp start speed", start_rpm)?;
                 non_negative("ramp end speed", end_rpm)?;
-                finite("ramp duration", duration_s)?;
-                if duration_s <= 0.0 {
-                    return Err(SignalError::NonPositive {
-                        name: "ramp duration",
-                        value: duration_s,
-                    });
-                }
+                positive("ramp duration", duration_s)?;
             }
         }
         match torque {
-            TorqueProfile::Constant { torque_nm } => non_negative("load torque", torque_nm)?,
+            TorqueProfile::Constant { torque_nm } => {
+                non_negative("load torque", torque_nm)?;
+            }
             TorqueProfile::Fluctuating {
                 mean_nm,
                 amplitude_nm,
@@ -127,13 +102,12 @@ impl OperatingProfile {
                 non_negative("mean load torque", mean_nm)?;
                 non_negative("load fluctuation amplitude", amplitude_nm)?;
                 non_negative("load fluctuation frequency", frequency_hz)?;
-                if amplitude_nm > mean_nm {
-                    return Err(SignalError::OutOfRange {
-                        name: "load fluctuation amplitude",
-                        value: amplitude_nm,
-                        expected: "not above the mean load torque (the load would reverse)",
-                    });
-                }
+                within(
+                    "load fluctuation amplitude",
+                    amplitude_nm,
+                    amplitude_nm <= mean_nm,
+                    "not above the mean load torque (the load would reverse)",
+                )?;
             }
         }
         let (start_rpm, end_rpm, ramp_s) = match speed {
@@ -186,7 +160,7 @@ impl OperatingProfile {
                 mean_nm,
                 amplitude_nm,
                 frequency_hz,
-            } => mean_nm + amplitude_nm * (TAU * frequency_hz * time_s).sin(),
+            } => mean_nm + amplitude_nm * (rad_per_s_from_hz(frequency_hz) * time_s).sin(),
         }
     }
 }
