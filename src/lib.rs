@@ -78,5 +78,7 @@ pub mod units;
 pub mod io;
 pub mod pipeline;
 
+pub mod validation;
+
 /// The version written into every generated file's metadata.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -26,4 +26,5 @@ mod stiffness;
 mod support;
 mod sweep_faults;
 mod tolerance;
+mod validation_docs;
 mod warnings_once;
