@@ -12,9 +12,10 @@
 
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions, BuildError, FeatureSet};
 use crate::flags::{CompareOptions, LogVerdict};
-use crate::geometry::{GeometryError, PairGeometry, rad_from_deg};
+use crate::geometry::{GeometryError, PairGeometry};
 use crate::io::scenario::LoadedScenario;
 use crate::io::sweep::{RandomConfig, SweepError, SweepFile};
+use crate::units::{mm_from_m, rad_from_deg};
 
 use super::baseline::{SimulateOrExtract, simulate_features};
 use super::compare::{judgeable, verdicts};
@@ -103,7 +104,7 @@ pub fn detection_study(
             path: at.clone(),
             source,
         })?;
-    let limit_mm = pair.pinion.profile.crack_depth_limit_m(rad_from_deg(45.0)) * 1e3;
+    let limit_mm = mm_from_m(pair.pinion.profile.crack_depth_limit_m(rad_from_deg(45.0)));
     let half = to_um(0.5 * limit_mm);
     let n = |k: f64| ((k * scale).round() as u32).max(1);
     let operating = |draws: u32| RandomConfig {
