@@ -12,6 +12,7 @@ use crate::stiffness::{MeshCurve, MeshModel, Quadrature, iso6336};
 
 use super::common::DEFAULT_LINE_LOAD_N_PER_M;
 use super::{CliResult, print_json};
+use crate::units::{mm_from_m, um_from_m};
 
 /// Arguments of `gearcm stiffness`.
 #[derive(Debug, clap::Args)]
@@ -120,12 +121,12 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         json!({
             "teeth": g.teeth,
             "shift_coeff": g.shift_coeff,
-            "tip_radius_mm": g.tip_radius_m * 1e3,
-            "root_radius_mm": g.root_radius_m * 1e3,
-            "base_radius_mm": g.base_radius_m * 1e3,
-            "form_radius_mm": g.profile.form_radius_m * 1e3,
-            "pitch_radius_mm": g.pitch_radius_m * 1e3,
-            "tip_thickness_mm": g.tip_thickness_m * 1e3,
+            "tip_radius_mm": mm_from_m(g.tip_radius_m),
+            "root_radius_mm": mm_from_m(g.root_radius_m),
+            "base_radius_mm": mm_from_m(g.base_radius_m),
+            "form_radius_mm": mm_from_m(g.profile.form_radius_m),
+            "pitch_radius_mm": mm_from_m(g.pitch_radius_m),
+            "tip_thickness_mm": mm_from_m(g.tip_thickness_m),
             "undercut": g.profile.undercut,
             "mass_kg": g.mass_kg,
             "inertia_kg_m2": g.inertia_kg_m2,
@@ -145,13 +146,13 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         "contact_loss_fraction": summary.contact_loss_fraction,
         "contact_ratio": geo.contact_ratio,
         "operating_pressure_angle_deg": deg_from_rad(geo.operating_pressure_angle_rad),
-        "centre_distance_mm": geo.centre_distance_m * 1e3,
-        "base_pitch_mm": geo.base_pitch_m * 1e3,
+        "centre_distance_mm": mm_from_m(geo.centre_distance_m),
+        "base_pitch_mm": mm_from_m(geo.base_pitch_m),
         "load_n": load_n,
         "load_source": load_source,
         "load_dependent": model.is_load_dependent(),
-        "mean_loaded_te_um": summary.mean_loaded_te_m * 1e6,
-        "ppv_loaded_te_um": summary.ppv_loaded_te_m * 1e6,
+        "mean_loaded_te_um": um_from_m(summary.mean_loaded_te_m),
+        "ppv_loaded_te_um": um_from_m(summary.ppv_loaded_te_m),
         "positions": curve.points.len(),
         "mesh_periods": curve.mesh_periods,
         "iso6336_mesh_n_per_m": iso.mesh_n_per_m,
@@ -170,7 +171,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "  contact ratio {:.4}, operating pressure angle {:.4} deg, centre distance {:.4} mm",
             geo.contact_ratio,
             deg_from_rad(geo.operating_pressure_angle_rad),
-            geo.centre_distance_m * 1e3
+            mm_from_m(geo.centre_distance_m)
         );
         outln!(
             "  mesh stiffness over {} positions ({} mesh period(s)), load {:.1} N ({load_source}):",
@@ -211,7 +212,7 @@ pub(crate) fn curve_table(curve: &MeshCurve) -> Table {
         col(&|p| deg_from_rad(p.pinion_angle_rad)),
     );
     t.push("mesh_stiffness_n_per_m", col(&|p| p.stiffness_n_per_m));
-    t.push("loaded_te_um", col(&|p| p.loaded_te_m * 1e6));
+    t.push("loaded_te_um", col(&|p| um_from_m(p.loaded_te_m)));
     t.push(
         "pairs_in_contact",
         Column::U64(
@@ -234,7 +235,7 @@ pub(crate) fn curve_table(curve: &MeshCurve) -> Table {
         );
         t.push(
             format!("pair{i}_roll_mm"),
-            col(&|p| get(p).map_or(f64::NAN, |s| s.roll_m * 1e3)),
+            col(&|p| get(p).map_or(f64::NAN, |s| mm_from_m(s.roll_m))),
         );
         t.push(
             format!("pair{i}_pinion_tooth"),

@@ -44,6 +44,7 @@ use super::config::{ConfigError, LoadedGear, load_gear_file_from};
 use super::mcap::MIN_BLOCK_LEN;
 use super::source::{Source, relative_to};
 use crate::geometry::PairSpec;
+use crate::units::hz_from_rpm;
 
 /// Highest mesh harmonic the sample rate must resolve: `f_s > 2 * 3 * f_mesh`.
 pub const RESOLVED_MESH_HARMONIC: f64 = 3.0;
@@ -363,7 +364,7 @@ impl RunRequest {
         }
         let z1 = f64::from(self.spec.pinion.teeth);
         let top_rpm = op.speed_rpm.max(op.speed_end_rpm.unwrap_or(op.speed_rpm));
-        let top_mesh_hz = top_rpm / 60.0 * z1;
+        let top_mesh_hz = hz_from_rpm(top_rpm) * z1;
         let needed_hz = 2.0 * RESOLVED_MESH_HARMONIC * top_mesh_hz;
         if fs <= needed_hz {
             return Err(bad(
@@ -402,12 +403,14 @@ impl RunPlan {
 
     /// Mesh frequency at the start speed (Hz): `n_1 / 60 * z_1`.
     pub fn mesh_frequency_hz(&self) -> f64 {
-        self.request.scenario.operating.speed_rpm / 60.0 * f64::from(self.request.spec.pinion.teeth)
+        hz_from_rpm(self.request.scenario.operating.speed_rpm)
+            * f64::from(self.request.spec.pinion.teeth)
     }
 
     /// Mesh frequency at the end of the run (Hz).
     pub fn mesh_frequency_end_hz(&self) -> f64 {
         let op = &self.request.scenario.operating;
-        op.speed_end_rpm.unwrap_or(op.speed_rpm) / 60.0 * f64::from(self.request.spec.pinion.teeth)
+        hz_from_rpm(op.speed_end_rpm.unwrap_or(op.speed_rpm))
+            * f64::from(self.request.spec.pinion.teeth)
     }
 }

@@ -56,6 +56,7 @@ use super::fault::{FAULT_KINDS, FaultConfig, FaultSpecError};
 use super::scenario::{LoadedScenario, RunRequest, ScenarioError, load_scenario_from};
 use super::source::{Source, relative_to};
 use crate::geometry::{Member, Relief};
+use crate::units::{m_from_mm, m_from_um};
 
 /// The fault kind of a sweep that adds no fault.
 pub const NO_FAULT: &str = "none";
@@ -485,12 +486,12 @@ impl SweepPlan {
                     None
                 } else {
                     let length_m = match (sweep.relief_length_mm, gear.tip_relief) {
-                        (Some(l), _) => l * 1e-3,
+                        (Some(l), _) => m_from_mm(l),
                         (None, Some(r)) => r.length_m,
                         (None, None) => return Err(PointError::ReliefLength { amount_um }),
                     };
                     Some(Relief {
-                        amount_m: amount_um * 1e-6,
+                        amount_m: m_from_um(amount_um),
                         length_m,
                         order: sweep
                             .relief_order

@@ -22,6 +22,7 @@ use super::extract::{ExtractSettings, Extracted};
 use super::generate::run_points;
 use super::warnings::Warnings;
 use super::{Progress, one_line};
+use crate::units::mm_from_m;
 
 /// Duration of every run of the study (s).
 pub const STUDY_DURATION_S: f64 = 4.0;
@@ -103,7 +104,7 @@ pub fn detection_study(
             path: at.clone(),
             source,
         })?;
-    let limit_mm = pair.pinion.profile.crack_depth_limit_m(rad_from_deg(45.0)) * 1e3;
+    let limit_mm = mm_from_m(pair.pinion.profile.crack_depth_limit_m(rad_from_deg(45.0)));
     let half = to_um(0.5 * limit_mm);
     let n = |k: f64| ((k * scale).round() as u32).max(1);
     let operating = |draws: u32| RandomConfig {

@@ -8,6 +8,7 @@ use crate::io::table::{Column, Table};
 
 use super::generate::PointResult;
 use super::simulate::RunOutcome;
+use crate::units::um_from_m;
 
 /// The labels table of a sweep: `points`, what each gave and the run each asked for (`None`
 /// where the point could not make a run).
@@ -66,7 +67,14 @@ pub fn labels_table(
     );
     t.push(
         "relief_amount_um",
-        f64s(&|i| input(i).map(|x| x.spec.pinion.tip_relief.map_or(0.0, |r| r.amount_m * 1e6))),
+        f64s(&|i| {
+            input(i).map(|x| {
+                x.spec
+                    .pinion
+                    .tip_relief
+                    .map_or(0.0, |r| um_from_m(r.amount_m))
+            })
+        }),
     );
     t.push(
         "speed_rpm",

@@ -26,6 +26,7 @@ use crate::stiffness::{MeshModel, MeshTable, Quadrature};
 
 use super::recording::Recording;
 use super::tacho::tacho_train;
+use crate::units::rad_from_deg;
 
 /// Samples generated and handed on at a time.
 pub const BLOCK_LEN: usize = DEFAULT_BLOCK_LEN;
@@ -234,7 +235,7 @@ impl Simulation {
         let path = TransferPath::new(&modes, fs).map_err(stage(request, "signal.resonance"))?;
         let noise = SensorNoise::new(sig.noise_m_per_s2, sig.seed)
             .map_err(stage(request, "signal.noise_m_per_s2"))?;
-        let mix = ForceMix::pinion_bearing(sig.sensor_angle_deg.to_radians());
+        let mix = ForceMix::pinion_bearing(rad_from_deg(sig.sensor_angle_deg));
         let generator = SignalGenerator::new(
             simulator,
             mix,

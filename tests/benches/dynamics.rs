@@ -193,7 +193,7 @@ fn table_generator(scenario: &LoadedScenario) -> SignalGenerator<MeshTable, Oper
         .collect();
     SignalGenerator::new(
         table_simulator(scenario, false),
-        ForceMix::pinion_bearing(sig.sensor_angle_deg.to_radians()),
+        ForceMix::pinion_bearing(gearcm::units::rad_from_deg(sig.sensor_angle_deg)),
         TransferPath::new(&modes, FS).unwrap(),
         SensorNoise::new(sig.noise_m_per_s2, sig.seed).unwrap(),
         Tachometer::new(0.0),
