@@ -23,7 +23,6 @@ use super::extract::{ExtractSettings, Extracted};
 use super::generate::run_points;
 use super::warnings::Warnings;
 use super::{Progress, one_line};
-use crate::units::mm_from_m;
 
 /// Duration of every run of the study (s).
 pub const STUDY_DURATION_S: f64 = 4.0;
