@@ -53,13 +53,14 @@ parse() {
   local side=$1
   awk -v side="$side" '
     function secs(v, u) { return v * (u == "ns" ? 1e-9 : u == "µs" || u == "us" ? 1e-6 : u == "ms" ? 1e-3 : 1) }
+    # Only a duration counts: the "time: [+1.2% ...]" line after it is a change in percent.
     /time:/ {
       line = $0; sub(/^[ \t]+/, "", line)
       i = index(line, "time:")
       name = substr(line, 1, i - 1); sub(/[ \t]+$/, "", name)
       if (name == "") name = prev
       rest = substr(line, i + 5); gsub(/[\[\]]/, "", rest); split(rest, f, " ")
-      printf "%s\t%s\t%.9g\n", side, name, secs(f[3], f[4])
+      if (f[4] ~ /^(ns|µs|us|ms|s)$/) printf "%s\t%s\t%.9g\n", side, name, secs(f[3], f[4])
     }
     { t = $0; sub(/^[ \t]+/, "", t); sub(/[ \t]+$/, "", t); if (t != "" && t !~ /time:|thrpt:|change:|Found|outlier|Benchmarking|Warning|mild|severe|Performance|No change|Change within|improved|regressed/) prev = t }
   '
@@ -71,7 +72,7 @@ for r in $(seq "$rounds"); do
   echo "== round $r of $rounds, $(date +%T), load $(cut -d' ' -f1 /proc/loadavg)"
   for side in ref head; do
     for b in $benches; do
-      taskset -c 0 "$work/bench-$side-$b" --bench --warm-up-time 1 --measurement-time "${MEASUREMENT_S:-3}" --noplot \
+      taskset -c 0 "$work/bench-$side-$b" --bench --warm-up-time 1 --measurement-time "${MEASUREMENT_S:-3}" --noplot --discard-baseline \
         2>/dev/null | parse "$side" >>"$results"
     done
   done
