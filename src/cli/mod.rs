@@ -117,12 +117,7 @@ pub fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             // One line: the chain of contexts, outermost first.
-            let msg = e
-                .chain()
-                .map(|c| c.to_string())
-                .collect::<Vec<_>>()
-                .join(": ");
-            errln!("error: {}", msg.replace('\n', " "));
+            errln!("error: {}", crate::pipeline::one_line(e.as_ref()));
             2
         }
     };

@@ -45,13 +45,54 @@ pub type Progress<'a> = dyn Fn() + Sync + 'a;
 /// No progress report.
 pub fn no_progress() {}
 
-/// An error and its causes on one line, outermost first, joined by `": "`.
+/// An error and its causes on one line, outermost first, joined by `": "`. A cause whose text
+/// its parent's message already ends with (`"{path}: cannot read the file: {source}"`) is said
+/// once.
 pub fn one_line(e: &(dyn std::error::Error + 'static)) -> String {
-    let mut parts = vec![e.to_string()];
+    let mut line = e.to_string();
     let mut source = e.source();
     while let Some(s) = source {
-        parts.push(s.to_string());
+        let text = s.to_string();
+        if !line.ends_with(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
         source = s.source();
     }
-    parts.join(": ").replace('\n', " ")
+    line.replace('\n', " ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::one_line;
+
+    /// An error whose message quotes its cause, as `io::scenario::ScenarioError::Read` does.
+    #[derive(Debug, thiserror::Error)]
+    #[error("s.toml: cannot read the file: {source}")]
+    struct Quoting {
+        #[source]
+        source: std::io::Error,
+    }
+
+    /// An error whose message leaves its cause to the chain.
+    #[derive(Debug, thiserror::Error)]
+    #[error("run 3")]
+    struct Plain {
+        #[source]
+        source: Quoting,
+    }
+
+    #[test]
+    fn a_cause_is_said_once_whether_or_not_its_parent_quotes_it() {
+        let e = Plain {
+            source: Quoting {
+                source: std::io::Error::other("no such file"),
+            },
+        };
+        // Written out by hand: each message once, outermost first.
+        assert_eq!(
+            one_line(&e),
+            "run 3: s.toml: cannot read the file: no such file"
+        );
+    }
 }
