@@ -56,6 +56,9 @@ pub struct SignalGenerator<E: MeshExcitation, D: Drive> {
     transient_s: f64,
     dte: DteAccumulator,
     next_index: u64,
+    /// Scratch of one block: the force into the transfer path (N) and the sample times (s).
+    force_n: Vec<f64>,
+    time_s: Vec<f64>,
 }
 
 impl<E: MeshExcitation, D: Drive> SignalGenerator<E, D> {
@@ -87,27 +90,44 @@ impl<E: MeshExcitation, D: Drive> SignalGenerator<E, D> {
             transient_s,
             dte: DteAccumulator::new(),
             next_index: 0,
+            force_n: Vec::new(),
+            time_s: Vec::new(),
         })
     }
 
     /// Fills `block` with the next `len` samples, reusing its buffers.
+    ///
+    /// The work is done stage by stage over the block (dynamics, transfer path, noise,
+    /// tachometer, DTE statistics) rather than all stages per sample: each stage runs in its own
+    /// tight loop and the results are bit for bit those of the per-sample order, since every
+    /// stage sees its inputs in the same order and does the same arithmetic on them.
     pub fn next_block(&mut self, block: &mut Block, len: usize) {
         block.clear();
         block.first_sample_index = self.next_index;
+        self.force_n.clear();
+        self.time_s.clear();
         for _ in 0..len {
             let s = self.simulator.step();
-            let accel = self.path.process(self.mix.force_n(&s)) + self.noise.sample();
-            block.accel_m_per_s2.push(accel);
+            self.force_n.push(self.mix.force_n(&s));
+            self.time_s.push(s.time_s);
             block.dte_m.push(s.dte_m);
             block.mesh_force_n.push(s.mesh_force_n);
             block.pinion_angle_rad.push(s.pinion_angle_rad);
-            self.tacho
-                .push(s.time_s, s.pinion_angle_rad, &mut block.tacho_pulse_times_s);
-            if s.time_s >= self.transient_s {
-                self.dte.push(s.dte_m);
-            }
-            self.next_index += 1;
         }
+        self.path
+            .process_block(&self.force_n, &mut block.accel_m_per_s2);
+        for accel in &mut block.accel_m_per_s2 {
+            *accel += self.noise.sample();
+        }
+        for (&t, &angle) in self.time_s.iter().zip(&block.pinion_angle_rad) {
+            self.tacho.push(t, angle, &mut block.tacho_pulse_times_s);
+        }
+        // Time only grows, so the samples after the transient are a tail of the block.
+        let settled = self.time_s.partition_point(|&t| !(t >= self.transient_s));
+        for &dte in &block.dte_m[settled..] {
+            self.dte.push(dte);
+        }
+        self.next_index += len as u64;
     }
 
     /// DTE statistics after the transient so far; `None` before the transient has passed.

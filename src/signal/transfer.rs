@@ -165,6 +165,25 @@ impl TransferPath {
         self.sections.iter_mut().map(|s| s.process(force_n)).sum()
     }
 
+    /// Filters a block of force samples (N) and replaces `accel_m_per_s2` with the housing
+    /// acceleration (m/s^2), bit for bit what [`TransferPath::process`] gives sample by sample:
+    /// each section runs over the whole block in turn and the sections' outputs are summed in
+    /// the same order. (`Iterator::sum` of floats starts from -0.0, which leaves the first
+    /// term unchanged, so the first section's output is the start of the sum.)
+    pub fn process_block(&mut self, force_n: &[f64], accel_m_per_s2: &mut Vec<f64>) {
+        accel_m_per_s2.clear();
+        let Some((first, rest)) = self.sections.split_first_mut() else {
+            accel_m_per_s2.resize(force_n.len(), -0.0);
+            return;
+        };
+        accel_m_per_s2.extend(force_n.iter().map(|&x| first.process(x)));
+        for section in rest {
+            for (y, &x) in accel_m_per_s2.iter_mut().zip(force_n) {
+                *y += section.process(x);
+            }
+        }
+    }
+
     /// Magnitude of the analogue accelerance at `frequency_hz` (m/s^2 per N), the design target:
     /// `|sum_j (j omega)^2 / (m_j (omega_j^2 - omega^2 + 2 j zeta_j omega_j omega))|`.
     pub fn analogue_magnitude(&self, frequency_hz: f64) -> f64 {

@@ -285,3 +285,121 @@ fn blocks_do_not_change_the_signal_and_memory_stays_bounded() {
     assert_eq!(block_a.dte_m.capacity(), capacity);
     assert_eq!(block_a.first_sample_index, 57_000);
 }
+
+#[test]
+fn stage_by_stage_blocks_equal_the_per_sample_order_bit_for_bit() {
+    // A block of one sample runs every stage once per sample, in the order of the signal
+    // chain: the per-sample reference. Blocks of 4096 run each stage over the whole block. All
+    // channels, the tachometer pulses (three revolutions, with a transient of 0.1 s ending
+    // inside the first block) and the DTE statistics must agree bit for bit.
+    let n = 9000;
+    let mut one = generator(4);
+    let mut many = generator(4);
+    let mut block = Block::default();
+    let mut reference = Block::default();
+    for _ in 0..n {
+        one.next_block(&mut block, 1);
+        reference
+            .accel_m_per_s2
+            .extend_from_slice(&block.accel_m_per_s2);
+        reference.dte_m.extend_from_slice(&block.dte_m);
+        reference
+            .mesh_force_n
+            .extend_from_slice(&block.mesh_force_n);
+        reference
+            .pinion_angle_rad
+            .extend_from_slice(&block.pinion_angle_rad);
+        reference
+            .tacho_pulse_times_s
+            .extend_from_slice(&block.tacho_pulse_times_s);
+    }
+    let mut blocked = Block::default();
+    let mut left = n;
+    while left > 0 {
+        let len = left.min(4096);
+        many.next_block(&mut block, len);
+        blocked
+            .accel_m_per_s2
+            .extend_from_slice(&block.accel_m_per_s2);
+        blocked.dte_m.extend_from_slice(&block.dte_m);
+        blocked.mesh_force_n.extend_from_slice(&block.mesh_force_n);
+        blocked
+            .pinion_angle_rad
+            .extend_from_slice(&block.pinion_angle_rad);
+        blocked
+            .tacho_pulse_times_s
+            .extend_from_slice(&block.tacho_pulse_times_s);
+        left -= len;
+    }
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(
+        bits(&blocked.accel_m_per_s2),
+        bits(&reference.accel_m_per_s2)
+    );
+    assert_eq!(bits(&blocked.dte_m), bits(&reference.dte_m));
+    assert_eq!(bits(&blocked.mesh_force_n), bits(&reference.mesh_force_n));
+    assert_eq!(
+        bits(&blocked.pinion_angle_rad),
+        bits(&reference.pinion_angle_rad)
+    );
+    // 9000 samples at 50 kHz and 25 rev/s: 4 marks after the first angle.
+    assert_eq!(reference.tacho_pulse_times_s.len(), 4);
+    assert_eq!(
+        bits(&blocked.tacho_pulse_times_s),
+        bits(&reference.tacho_pulse_times_s)
+    );
+    let (a, b) = (
+        one.dte_statistics().unwrap(),
+        many.dte_statistics().unwrap(),
+    );
+    // 0.1 s of transient: sample i (1-based) is at i T with T = 1 / fs, and counts from 0.1 s
+    // on (about 4000 of the 9000 samples).
+    let settled = (1..=n).filter(|&i| i as f64 * (1.0 / FS) >= 0.1).count();
+    assert!(settled.abs_diff(4000) <= 1);
+    assert_eq!(a.samples, settled as u64);
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+}
+
+#[test]
+fn block_filtering_equals_sample_filtering_for_several_modes() {
+    // Three modes, a force with signed zeros, steps and a chirp: `process_block` must give the
+    // bits of `process` sample by sample (the sum over sections in the same order).
+    let modes = [
+        StructuralMode {
+            frequency_hz: 1800.0,
+            damping_ratio: 0.03,
+            modal_mass_kg: 12.0,
+        },
+        StructuralMode {
+            frequency_hz: 4200.0,
+            damping_ratio: 0.08,
+            modal_mass_kg: 30.0,
+        },
+        StructuralMode {
+            frequency_hz: 9100.0,
+            damping_ratio: 0.02,
+            modal_mass_kg: 55.0,
+        },
+    ];
+    let force: Vec<f64> = (0..5000)
+        .map(|i| match i {
+            0 => -0.0,
+            1 => 0.0,
+            2..=99 => 250.0,
+            _ => 400.0 * (TAU * (100.0 + 0.7 * i as f64) * i as f64 / FS).sin(),
+        })
+        .collect();
+    let mut per_sample = TransferPath::new(&modes, FS).unwrap();
+    let expected: Vec<u64> = force
+        .iter()
+        .map(|&f| per_sample.process(f).to_bits())
+        .collect();
+    let mut blocked = TransferPath::new(&modes, FS).unwrap();
+    let mut got = Vec::new();
+    let mut out = Vec::new();
+    for chunk in force.chunks(1536) {
+        blocked.process_block(chunk, &mut out);
+        got.extend(out.iter().map(|v| v.to_bits()));
+    }
+    assert_eq!(got, expected);
+}
