@@ -24,6 +24,7 @@ pub mod extract;
 pub mod flag_table;
 pub mod generate;
 pub mod labels;
+mod log_thread;
 pub mod recording;
 pub mod report;
 pub mod simulate;

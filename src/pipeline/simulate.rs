@@ -24,6 +24,7 @@ use crate::signal::{
 };
 use crate::stiffness::{MeshModel, MeshTable, Quadrature};
 
+use super::log_thread::{LogThread, WriterStopped};
 use super::recording::Recording;
 use super::tacho::tacho_train;
 use crate::units::rad_from_deg;
@@ -66,6 +67,19 @@ pub enum SimulateError {
         #[source]
         source: Box<McapError>,
     },
+    /// The thread that writes the log cannot be started.
+    #[error("writing {path}: cannot start the writer thread")]
+    WriterThread {
+        /// The log.
+        path: PathBuf,
+        /// What the system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The thread that writes the log stopped before the run ended. Only seen inside
+    /// [`Simulation::write_log`], which returns the writer's error instead.
+    #[error("the log's writer thread stopped")]
+    WriterStopped,
     /// A sample is not finite as `f32` (the dynamics diverged).
     #[error("{path}: {topic}: sample {index} is {value}, not a finite f32")]
     NonFinite {
@@ -321,16 +335,28 @@ impl Simulation {
         let force = writer
             .add_channel(log::TOPIC_MESH_FORCE, "N", fs)
             .map_err(write)?;
-        let outcome = self.run(|block, train| {
-            writer
-                .write_samples(accel, &block.accel_m_per_s2)
-                .map_err(write)?;
-            writer.write_samples(tacho, train).map_err(write)?;
-            writer.write_samples(dte, &block.dte_m).map_err(write)?;
-            writer
-                .write_samples(force, &block.mesh_force_n)
-                .map_err(write)
-        })?;
+        // Encoding, compression and writing run on a thread of their own, a block behind the
+        // simulation (the same writes in the same order: the same bytes).
+        let mut thread =
+            LogThread::spawn(writer, vec![accel, tacho, dte, force]).map_err(|source| {
+                SimulateError::WriterThread {
+                    path: out.to_path_buf(),
+                    source,
+                }
+            })?;
+        let run = self.run(|block, train| {
+            thread
+                .write(&[
+                    &block.accel_m_per_s2,
+                    train,
+                    &block.dte_m,
+                    &block.mesh_force_n,
+                ])
+                .map_err(|WriterStopped| SimulateError::WriterStopped)
+        });
+        // The writer's own error says why it stopped; it comes before the run's.
+        let mut writer = thread.finish().map_err(write)?;
+        let outcome = run?;
         let s = &outcome.stats;
         let record = BTreeMap::from([
             ("dte_mean_m".to_string(), s.dte_mean_m.to_string()),

@@ -14,7 +14,9 @@
 //!   `src/pipeline/simulate.rs`): the simulator alone (default and previous integrator), all channels (housing acceleration through the
 //!   transfer path with noise, tacho train, DTE, mesh force), and all channels written to an
 //!   MCAP log in the temporary directory. The table and the log's set-up are built inside each
-//!   iteration, as in the command.
+//!   iteration, as in the command. `simulate_write_log` is the command's own path
+//!   (`pipeline::Simulation::write_log`), whose log is written on a second thread: on one core
+//!   (`taskset -c 0`) it shows the thread's overhead, on two the overlap.
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
@@ -27,6 +29,7 @@ use gearcm::dynamics::{
 use gearcm::geometry::PairGeometry;
 use gearcm::io::mcap::{self as log, DEFAULT_BLOCK_LEN, LogMetadata, LogWriter, LogWriterOptions};
 use gearcm::io::scenario::{LoadedScenario, load_scenario};
+use gearcm::pipeline::Simulation;
 use gearcm::signal::{
     Block, ForceMix, OperatingProfile, SensorNoise, SignalGenerator, SpeedProfile, StructuralMode,
     Tachometer, TorqueProfile, TransferPath,
@@ -300,6 +303,16 @@ fn bench_mesh_table(c: &mut Criterion) {
     });
     group.bench_function("all_channels_mcap", |b| {
         b.iter(|| black_box(run_channels(&scenario, samples, Some(&out))))
+    });
+    // `gearcm simulate` itself: the pipeline's run with its writer thread.
+    let mut request = scenario.request();
+    request.scenario.signal.duration_s = DURATION_S;
+    let plan = request.into_plan().unwrap();
+    group.bench_function("simulate_write_log", |b| {
+        b.iter(|| {
+            let outcome = Simulation::new(&plan).unwrap().write_log(&out).unwrap();
+            black_box(outcome.stats.dte_rms_m)
+        })
     });
     group.finish();
     let _ = std::fs::remove_file(&out);

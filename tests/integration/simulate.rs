@@ -237,6 +237,39 @@ fn bad_scenarios_exit_2_naming_key_and_value_and_write_nothing() {
 }
 
 #[test]
+fn a_diverging_run_stops_with_the_sample_and_leaves_no_file() {
+    // At 10 kHz the seed pair's highest mode (9.97 kHz) is at omega h = 6.26; Newmark with
+    // gamma 1/2 is stable only for omega h <= 1/sqrt(1/4 - beta) = 2.0 at beta 0.001, so one
+    // sub-step per sample diverges within a few dozen samples. The log is written on a second
+    // thread: its error (the first non-finite sample, named with its channel) must still reach
+    // the user, with exit 2 and nothing under the log's name or beside it.
+    // `gearcm simulate --scenario S --out run.mcap --substeps 1 --newmark-beta 0.001`
+    let dir = test_dir("diverging");
+    let scenario = scenario_variant(&dir, "fast.toml", |t| {
+        t.replace("sample_rate_hz = 50000.0", "sample_rate_hz = 10000.0")
+            .replace("frequency_hz = 7500.0", "frequency_hz = 4500.0")
+    });
+    let log = dir.join("run.mcap");
+    let out = simulate(
+        &scenario,
+        &log,
+        &[
+            "--substeps",
+            "1",
+            "--newmark-beta",
+            "0.001",
+            "--duration-s",
+            "1",
+        ],
+    );
+    assert_rejected(
+        &out,
+        &log,
+        &["/vibration/housing", "not a finite f32", "run.mcap"],
+    );
+}
+
+#[test]
 fn integrator_flags_set_the_step_and_are_recorded() {
     // The default for the seed pair at 50 kHz is one Fox-Goodwin step per sample (the highest
     // mode, 9.97 kHz, at omega h = 1.25: period error 0.6 %, under the 1 % rule; two steps
