@@ -11,8 +11,13 @@ use crate::baseline::{Baseline, GearIdentity};
 use crate::flags::LogVerdict;
 use crate::io::config::load_gear_file;
 use crate::io::csv_log::is_csv_path;
+use crate::io::regular::same_file;
 use crate::pipeline::baseline::gear_identity;
 use crate::pipeline::extract::{ExtractSettings, Extracted};
+use crate::pipeline::windows::{
+    MAX_SAMPLE_RATE_HZ, MAX_SHAFT_HZ, MAX_WINDOW_S, MAX_WINDOW_SAMPLES, plausible_sample_rate,
+    window_samples,
+};
 
 use super::CliResult;
 
@@ -23,38 +28,52 @@ pub const DEFAULT_LINE_LOAD_N_PER_M: f64 = 200e3;
 /// How logs are read into features (shared by `features`, `compare` and `report`).
 #[derive(Debug, Clone, clap::Args)]
 pub struct InputArgs {
-    /// Sampling rate of CSV logs (Hz); required for CSV, ignored for MCAP (which stores it).
+    /// Sampling rate of CSV logs (Hz, at most 1e7); required for CSV, ignored for MCAP (which
+    /// stores it).
     #[arg(long)]
     pub sample_rate_hz: Option<f64>,
     /// Gear pair file (TOML) giving the tooth counts. Default: the gear text in an MCAP log's
     /// `gearcm` metadata, else none.
     #[arg(long)]
     pub gear: Option<PathBuf>,
-    /// Window length (s).
+    /// Window length (s), at most 3600 s and 4,194,304 samples at the channel's rate.
     #[arg(long, default_value_t = 1.0)]
     pub window_s: f64,
-    /// Constant pinion shaft speed (Hz, revolutions per second); overrides the tacho.
+    /// Constant pinion shaft speed (Hz, revolutions per second, at most 2000); overrides the
+    /// tacho.
     #[arg(long)]
     pub shaft_hz: Option<f64>,
 }
 
 /// The feature-stage settings of the flags, checked against the logs to read.
 pub(crate) fn settings(input: &InputArgs, logs: &[impl AsRef<Path>]) -> CliResult<ExtractSettings> {
-    if !(input.window_s.is_finite() && input.window_s > 0.0) {
+    if !(input.window_s.is_finite() && input.window_s > 0.0 && input.window_s <= MAX_WINDOW_S) {
         bail!(
-            "--window-s {}: the window length must be a finite positive number of seconds",
+            "--window-s {}: the window length must be a finite positive number of seconds, at most {MAX_WINDOW_S}",
             input.window_s
         );
     }
-    if let Some(fs) = input.sample_rate_hz
-        && !(fs.is_finite() && fs > 0.0)
-    {
-        bail!("--sample-rate-hz {fs}: the sampling rate must be a finite positive number of Hz");
+    if let Some(fs) = input.sample_rate_hz {
+        if !plausible_sample_rate(fs) {
+            bail!(
+                "--sample-rate-hz {fs}: the sampling rate must be a finite positive number of Hz, at most {MAX_SAMPLE_RATE_HZ}"
+            );
+        }
+        if let Err(n) = window_samples(input.window_s, fs)
+            && n > MAX_WINDOW_SAMPLES as f64
+        {
+            bail!(
+                "--window-s {} at --sample-rate-hz {fs} gives {n:.0} samples; a window holds at most {MAX_WINDOW_SAMPLES}: give a shorter --window-s",
+                input.window_s
+            );
+        }
     }
     if let Some(f) = input.shaft_hz
-        && !(f.is_finite() && f > 0.0)
+        && !(f.is_finite() && f > 0.0 && f <= MAX_SHAFT_HZ)
     {
-        bail!("--shaft-hz {f}: the shaft speed must be a finite positive number of Hz");
+        bail!(
+            "--shaft-hz {f}: the shaft speed must be a finite positive number of Hz, at most {MAX_SHAFT_HZ}"
+        );
     }
     if input.sample_rate_hz.is_none()
         && let Some(csv) = logs.iter().find(|p| is_csv_path(p.as_ref()))
@@ -77,6 +96,19 @@ pub(crate) fn settings(input: &InputArgs, logs: &[impl AsRef<Path>]) -> CliResul
         teeth,
         shaft_hz: input.shaft_hz,
     })
+}
+
+/// Refuses an output path that is one of the inputs (the same file, through links too): writing
+/// it would destroy the input.
+pub(crate) fn refuse_out_among(out: &Path, inputs: &[impl AsRef<Path>]) -> CliResult<()> {
+    if let Some(input) = inputs.iter().find(|i| same_file(out, i.as_ref())) {
+        bail!(
+            "--out {}: that is the input {} (the same file): writing it would destroy the input; choose another output path",
+            out.display(),
+            input.as_ref().display()
+        );
+    }
+    Ok(())
 }
 
 /// The identity of a gear file.

@@ -9,6 +9,7 @@ pub mod csv_log;
 pub mod fault;
 pub mod feature_table;
 pub mod mcap;
+pub mod regular;
 pub mod scenario;
 pub mod source;
 pub mod sweep;

@@ -131,6 +131,12 @@ impl Table {
     /// empty CSV field as NaN), text columns as [`Column::Str`]; a CSV column is numeric when
     /// every non-empty field parses as a number.
     pub fn read(path: &Path) -> Result<Table, TableError> {
+        if let Some(kind) = super::regular::not_regular(path) {
+            return Err(TableError::Read {
+                path: path.to_path_buf(),
+                message: format!("not a regular file ({kind}): give a file"),
+            });
+        }
         let extension = path
             .extension()
             .and_then(|e| e.to_str())

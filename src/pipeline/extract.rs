@@ -93,6 +93,44 @@ pub enum ExtractError {
         /// Samples it gives.
         samples: usize,
     },
+    /// The window holds more samples than a window may.
+    #[error(
+        "{file}: channel `{channel}`: --window-s {window_s} at sample_rate_hz = {sample_rate_hz} gives {samples:.0} samples; a window holds at most {max}: give a shorter --window-s",
+        max = super::windows::MAX_WINDOW_SAMPLES
+    )]
+    WindowTooLong {
+        /// The log.
+        file: String,
+        /// The channel.
+        channel: String,
+        /// Window length (s).
+        window_s: f64,
+        /// The channel's rate (Hz).
+        sample_rate_hz: f64,
+        /// Samples it would give.
+        samples: f64,
+    },
+    /// The channel's sample rate is not finite, not positive or implausibly high.
+    #[error(
+        "{file}: channel `{channel}`: sample_rate_hz = {sample_rate_hz}: expected a finite rate above 0 and at most {max} Hz",
+        max = super::windows::MAX_SAMPLE_RATE_HZ
+    )]
+    SampleRate {
+        /// The log.
+        file: String,
+        /// The channel.
+        channel: String,
+        /// The rate the file gives (Hz).
+        sample_rate_hz: f64,
+    },
+    /// The input is not a regular file (a FIFO, a device, a folder): reading it could block.
+    #[error("{file}: not a regular file ({kind}): give a file")]
+    NotRegular {
+        /// The input.
+        file: String,
+        /// What it is.
+        kind: String,
+    },
     /// The channel's extractor cannot be built.
     #[error("{file}: channel `{channel}`")]
     Extractor {
@@ -280,6 +318,12 @@ pub fn extract_files(
 
 /// The features of one log file (CSV by its name, else MCAP).
 pub fn extract_file(path: &Path, settings: &ExtractSettings) -> Result<LogFeatures, ExtractError> {
+    if let Some(kind) = crate::io::regular::not_regular(path) {
+        return Err(ExtractError::NotRegular {
+            file: path.display().to_string(),
+            kind,
+        });
+    }
     if is_csv_path(path) {
         extract_csv(path, settings)
     } else {

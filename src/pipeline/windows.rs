@@ -12,6 +12,37 @@ use super::extract::{ChannelPlot, ExtractError};
 /// Fewest samples a window may hold: below this the Welch spectrum has too few bins to be of use.
 pub const MIN_WINDOW_SAMPLES: usize = 64;
 
+/// Most samples a window may hold: 2^22 (4,194,304, 84 s at 50 kHz). The extractor keeps a few
+/// buffers of this length per channel (window, FFT, spectrum), some 100 MB at the bound; a
+/// longer window is refused before anything is allocated.
+pub const MAX_WINDOW_SAMPLES: usize = 1 << 22;
+
+/// Highest sample rate a channel may have (Hz): 10 MHz, above any accelerometer or acoustic
+/// emission front end of a gearbox. A rate above it (or not finite, or not positive) is refused.
+pub const MAX_SAMPLE_RATE_HZ: f64 = 1e7;
+
+/// Longest window `--window-s` may ask for (s): one hour.
+pub const MAX_WINDOW_S: f64 = 3600.0;
+
+/// Highest constant pinion shaft speed `--shaft-hz` may give (Hz): 2 kHz, 120,000 rpm.
+pub const MAX_SHAFT_HZ: f64 = 2000.0;
+
+/// Checks a sample rate (Hz): finite, positive and at most [`MAX_SAMPLE_RATE_HZ`].
+pub fn plausible_sample_rate(sample_rate_hz: f64) -> bool {
+    sample_rate_hz.is_finite() && sample_rate_hz > 0.0 && sample_rate_hz <= MAX_SAMPLE_RATE_HZ
+}
+
+/// Samples in a window of `window_s` at `sample_rate_hz`, if within
+/// `MIN_WINDOW_SAMPLES..=MAX_WINDOW_SAMPLES`; else the rounded count as `f64` (`Err`).
+pub fn window_samples(window_s: f64, sample_rate_hz: f64) -> Result<usize, f64> {
+    let n = (window_s * sample_rate_hz).round();
+    if n >= MIN_WINDOW_SAMPLES as f64 && n <= MAX_WINDOW_SAMPLES as f64 {
+        Ok(n as usize)
+    } else {
+        Err(n)
+    }
+}
+
 /// The windows of one channel being cut and extracted.
 pub struct ChannelWindows {
     /// The channel's name (topic or CSV column).
@@ -55,16 +86,33 @@ impl ChannelWindows {
         sample_rate_hz: f64,
         window_s: f64,
     ) -> Result<Self, ExtractError> {
-        let window_len = (window_s * sample_rate_hz).round() as usize;
-        if window_len < MIN_WINDOW_SAMPLES {
-            return Err(ExtractError::WindowTooShort {
+        if !plausible_sample_rate(sample_rate_hz) {
+            return Err(ExtractError::SampleRate {
                 file: file.to_string(),
                 channel: channel.to_string(),
-                window_s,
                 sample_rate_hz,
-                samples: window_len,
             });
         }
+        let window_len = window_samples(window_s, sample_rate_hz).map_err(|samples| {
+            let (file, channel) = (file.to_string(), channel.to_string());
+            if samples < MIN_WINDOW_SAMPLES as f64 {
+                ExtractError::WindowTooShort {
+                    file,
+                    channel,
+                    window_s,
+                    sample_rate_hz,
+                    samples: samples as usize,
+                }
+            } else {
+                ExtractError::WindowTooLong {
+                    file,
+                    channel,
+                    window_s,
+                    sample_rate_hz,
+                    samples,
+                }
+            }
+        })?;
         let extractor = Extractor::new(
             sample_rate_hz,
             window_len,

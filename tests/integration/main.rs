@@ -1,6 +1,7 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
 
 mod baseline_flags;
+mod bounds;
 mod cli;
 mod cli_layout;
 mod closed_pipe;
