@@ -9,6 +9,26 @@ use super::{
 };
 use crate::units::mm_from_m;
 
+/// Smallest module accepted (m): 0.05 mm, an instrument gear.
+pub const MIN_MODULE_M: f64 = 0.05e-3;
+
+/// Largest module accepted (m): 100 mm, twice the coarsest module of ISO 54 (50 mm).
+pub const MAX_MODULE_M: f64 = 100e-3;
+
+/// Widest face accepted, in modules: spur pairs run at 5 to 40 modules; beyond 100 the pair
+/// is not a gear pair but a typing error (a face of 1e10 mm), and the masses and stiffness
+/// it gives would overflow the dynamics.
+pub const MAX_FACE_WIDTH_MODULES: f64 = 100.0;
+
+/// Stiffest material accepted (Pa): 1.5 TPa, above diamond's 1.2 TPa.
+pub const MAX_YOUNGS_MODULUS_PA: f64 = 1.5e12;
+
+/// Densest material accepted (kg/m^3): 25000, above osmium's 22590.
+pub const MAX_DENSITY_KG_PER_M3: f64 = 25000.0;
+
+/// Checks the ranges of a spec: each value finite and plausible for a real gear pair, so
+/// every stage after it (stiffness, masses, the dynamics' stability check) sees bounded
+/// numbers. `stiffness` and `simulate` both reach it through [`PairGeometry::new`].
 pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
     let range = |name: &str, value: f64, ok: bool, expected: &str| {
         if ok && value.is_finite() {
@@ -24,8 +44,8 @@ pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
     range(
         "module_mm",
         mm_from_m(spec.module_m),
-        spec.module_m > 0.0,
-        "expected a positive module",
+        spec.module_m >= MIN_MODULE_M && spec.module_m <= MAX_MODULE_M,
+        "expected 0.05..100 mm",
     )?;
     let alpha_deg = deg_from_rad(spec.pressure_angle_rad);
     range(
@@ -37,8 +57,11 @@ pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
     range(
         "face_width_mm",
         mm_from_m(spec.face_width_m),
-        spec.face_width_m > 0.0,
-        "expected a positive face width",
+        spec.face_width_m > 0.0 && spec.face_width_m <= MAX_FACE_WIDTH_MODULES * spec.module_m,
+        &format!(
+            "expected a positive face width of at most {MAX_FACE_WIDTH_MODULES} modules ({:.1} mm)",
+            mm_from_m(MAX_FACE_WIDTH_MODULES * spec.module_m)
+        ),
     )?;
     range(
         "addendum_coeff",
@@ -96,8 +119,9 @@ pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
         range(
             &p("youngs_modulus_pa"),
             g.material.youngs_modulus_pa,
-            g.material.youngs_modulus_pa > 1e9,
-            "expected a Young's modulus above 1 GPa",
+            g.material.youngs_modulus_pa > 1e9
+                && g.material.youngs_modulus_pa <= MAX_YOUNGS_MODULUS_PA,
+            "expected a Young's modulus above 1 GPa and at most 1.5e12 Pa (diamond's 1.2 TPa)",
         )?;
         range(
             &p("poisson_ratio"),
@@ -108,8 +132,9 @@ pub(super) fn validate_spec(spec: &PairSpec) -> Result<(), GeometryError> {
         range(
             &p("density_kg_per_m3"),
             g.material.density_kg_per_m3,
-            g.material.density_kg_per_m3 > 0.0,
-            "expected a positive density",
+            g.material.density_kg_per_m3 > 0.0
+                && g.material.density_kg_per_m3 <= MAX_DENSITY_KG_PER_M3,
+            "expected a positive density of at most 25000 kg/m^3 (osmium's 22590)",
         )?;
         for (key, relief) in [
             ("tip_relief", &g.tip_relief),
