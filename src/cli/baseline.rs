@@ -14,8 +14,9 @@ use crate::io::feature_table::read_feature_table;
 use crate::io::scenario::load_scenario;
 use crate::pipeline::Warnings;
 use crate::pipeline::baseline::{ModelRuns, model_baseline};
+use crate::pipeline::windows::MAX_WINDOW_S;
 
-use super::common::{identity, progress_bar};
+use super::common::{identity, progress_bar, refuse_out_among};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm baseline`.
@@ -73,6 +74,10 @@ pub struct Args {
 
 /// Runs `gearcm baseline`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    let mut inputs = args.tables.clone();
+    inputs.extend(args.gear.clone());
+    inputs.extend(args.scenario.clone());
+    refuse_out_among(&args.out, &inputs)?;
     let options = BaselineOptions {
         speed_bin_rel_width: args.speed_bin_pct / 100.0,
         load_bin_width_nm: args.load_bin_nm,
@@ -98,9 +103,9 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 bail!("{name} {v}: the spread must be a percentage from 0 to 50");
             }
         }
-        if !(args.window_s.is_finite() && args.window_s > 0.0) {
+        if !(args.window_s.is_finite() && args.window_s > 0.0 && args.window_s <= MAX_WINDOW_S) {
             bail!(
-                "--window-s {}: the window length must be a finite positive number of seconds",
+                "--window-s {}: the window length must be a finite positive number of seconds, at most {MAX_WINDOW_S}",
                 args.window_s
             );
         }

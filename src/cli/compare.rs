@@ -12,7 +12,9 @@ use crate::pipeline::compare::{compare_inputs, is_table};
 use crate::pipeline::flag_table::flag_table;
 use crate::pipeline::report::write_analysis_logs;
 
-use super::common::{InputArgs, check_gear, progress_bar, settings, verdict_json};
+use super::common::{
+    InputArgs, check_gear, progress_bar, refuse_out_among, settings, verdict_json,
+};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm compare`.
@@ -106,6 +108,13 @@ fn exit_code(verdicts: &[LogVerdict], fail_on: Option<FailOn>) -> i32 {
 
 /// Runs `gearcm compare`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    let mut inputs = args.inputs.clone();
+    inputs.push(args.baseline.clone());
+    inputs.extend(args.input.gear.clone());
+    refuse_out_among(&args.out, &inputs)?;
+    if let Some(d) = &args.mcap_dir {
+        refuse_out_among(d, &inputs)?;
+    }
     let baseline = read_baseline(&args.baseline)?;
     let options = options(args)?;
     let context = || format!("comparing with {}", args.baseline.display());

@@ -11,7 +11,7 @@ use crate::features::FEATURE_SCHEMA_VERSION;
 use crate::io::feature_table::table_from_rows;
 use crate::pipeline::extract::{Extracted, extract_files};
 
-use super::common::{InputArgs, progress_bar, say_extracted, settings};
+use super::common::{InputArgs, progress_bar, refuse_out_among, say_extracted, settings};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm features`.
@@ -41,6 +41,9 @@ pub struct Args {
 /// Runs `gearcm features`.
 pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let settings = settings(&args.input, &args.logs)?;
+    let mut inputs = args.logs.clone();
+    inputs.extend(args.input.gear.clone());
+    refuse_out_among(&args.out, &inputs)?;
     let bar = progress_bar(
         args.logs.len(),
         "{bar:30} {pos}/{len} files {msg}",

@@ -10,7 +10,7 @@ use crate::io::baseline_file::read_baseline;
 use crate::pipeline::compare::{compare_inputs, is_table};
 use crate::pipeline::report::{report_data, write_analysis_logs, write_report};
 
-use super::common::{InputArgs, check_gear, progress_bar, settings};
+use super::common::{InputArgs, check_gear, progress_bar, refuse_out_among, settings};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm report`.
@@ -53,6 +53,10 @@ pub struct ReportCompareArgs {
 /// Runs `gearcm report`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let a = &args.compare;
+    let mut inputs = a.inputs.clone();
+    inputs.push(a.baseline.clone());
+    inputs.extend(a.input.gear.clone());
+    refuse_out_among(&args.out, &inputs)?;
     let baseline = read_baseline(&a.baseline)?;
     check_gear(&a.input, &baseline)?;
     let logs: Vec<&PathBuf> = a.inputs.iter().filter(|p| !is_table(p)).collect();

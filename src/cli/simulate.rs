@@ -8,6 +8,7 @@ use serde_json::json;
 use crate::io::scenario::{IntegratorSettings, load_scenario};
 use crate::pipeline::{RunOutcome, Simulation, Warnings};
 
+use super::common::refuse_out_among;
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm simulate`.
@@ -75,6 +76,7 @@ fn outcome_json(o: &RunOutcome) -> serde_json::Value {
 
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let loaded = load_scenario(&args.scenario)?;
+    refuse_out_among(&args.out, &[&loaded.path, &loaded.gear.path])?;
     let mut request = loaded.request();
     let file = &mut request.scenario;
     if let Some(z) = args.damping_ratio {

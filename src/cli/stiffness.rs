@@ -10,7 +10,7 @@ use crate::io::config::load_gear_file;
 use crate::io::table::{Column, Table};
 use crate::stiffness::{MeshCurve, MeshModel, Quadrature, iso6336};
 
-use super::common::DEFAULT_LINE_LOAD_N_PER_M;
+use super::common::{DEFAULT_LINE_LOAD_N_PER_M, refuse_out_among};
 use super::{CliResult, print_json};
 use crate::units::{mm_from_m, um_from_m};
 
@@ -84,6 +84,9 @@ pub(crate) fn load_pair(
 }
 
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    if let Some(out) = &args.out {
+        refuse_out_among(out, &[&args.gear])?;
+    }
     let (pair, warnings) = load_pair(&args.gear, args.pinion_shift, args.gear_shift)?;
     let _span = tracing::info_span!("stiffness", gear = %args.gear.display()).entered();
     let iso = iso6336::method_b(&pair);
