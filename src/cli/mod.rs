@@ -1,7 +1,8 @@
 //! The command-line interface: argument parsing, output formatting and exit codes.
 //!
 //! Exit codes: 0 ok, 1 `compare` found a flag at or above `--fail-on`, 2 an error (a one-line
-//! reason on stderr naming the file and the value). With `--json` a command prints exactly one
+//! reason on stderr naming the file and the value), 130 and 143 stopped by SIGINT and SIGTERM
+//! (the temporaries removed, see [`signals`]). With `--json` a command prints exactly one
 //! JSON object on stdout; logs and progress go to stderr. Commands print through [`output`]
 //! (`outln!`, `errln!`), so a reader that closes the pipe early ends the output quietly.
 
@@ -16,6 +17,7 @@ mod demo;
 mod features;
 mod generate;
 mod report;
+mod signals;
 mod simulate;
 mod stiffness;
 mod study;
@@ -101,6 +103,10 @@ pub fn main() -> ExitCode {
         }
     };
     init_tracing(cli.verbose);
+    if let Err(e) = signals::install() {
+        // Without the handler an interrupt may leave temporaries; the command still runs.
+        tracing::warn!("cannot handle SIGINT/SIGTERM: {e}");
+    }
     let result = match &cli.command {
         Command::Stiffness(args) => stiffness::run(args, cli.json),
         Command::Study(args) => study::run(args, cli.json),

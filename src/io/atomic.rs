@@ -7,16 +7,21 @@
 //! complete new one. Dropping an [`AtomicFile`] without [`AtomicFile::commit`] removes the
 //! temporary file.
 //!
+//! The temporary file is registered with [`super::cleanup`], so a SIGINT or SIGTERM handled by
+//! the command line removes it too.
+//!
 //! What is not promised: that the rename itself survives a power cut (that would need an fsync
 //! of the folder, which some platforms do not offer); after such a cut the final name holds the
 //! old file or the new one, never a mix.
 
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, File};
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use thiserror::Error;
+
+use super::cleanup::{self, Registered};
 
 /// Size of the write buffer in front of the temporary file, in bytes.
 const BUFFER_BYTES: usize = 256 * 1024;
@@ -105,6 +110,9 @@ pub struct AtomicFile {
     inner: Option<BufWriter<File>>,
     temp_path: PathBuf,
     final_path: PathBuf,
+    /// The temporary's entry in the signal-cleanup registry, dropped once it is renamed or
+    /// removed.
+    registered: Option<Registered>,
 }
 
 impl AtomicFile {
@@ -128,16 +136,13 @@ impl AtomicFile {
         loop {
             let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
             let temp_path = dir.join(format!(".{file_name}.{}.{n}.tmp", std::process::id()));
-            match OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&temp_path)
-            {
-                Ok(file) => {
+            match cleanup::create_file(&temp_path) {
+                Ok((file, registered)) => {
                     return Ok(Self {
                         inner: Some(BufWriter::with_capacity(BUFFER_BYTES, file)),
                         temp_path,
                         final_path,
+                        registered: Some(registered),
                     });
                 }
                 // A stale file from an earlier run of a process with the same id: try the next.
@@ -183,20 +188,24 @@ impl AtomicFile {
         if let Err(source) = synced {
             // The file handle is closed by now; remove the partial temporary file.
             let _ = fs::remove_file(&self.temp_path);
+            self.registered = None;
             return Err(AtomicError::Flush {
                 path: self.final_path.clone(),
                 temp_path: self.temp_path.clone(),
                 source,
             });
         }
-        if let Err(source) = fs::rename(&self.temp_path, &self.final_path) {
+        let renamed = fs::rename(&self.temp_path, &self.final_path);
+        if let Err(source) = renamed {
             let _ = fs::remove_file(&self.temp_path);
+            self.registered = None;
             return Err(AtomicError::Rename {
                 path: self.final_path.clone(),
                 temp_path: self.temp_path.clone(),
                 source,
             });
         }
+        self.registered = None;
         Ok(self.final_path.clone())
     }
 
@@ -239,6 +248,7 @@ impl Drop for AtomicFile {
             // final name is untouched either way.
             drop(writer.into_parts());
             let _ = fs::remove_file(&self.temp_path);
+            self.registered = None;
         }
     }
 }

@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod baseline_file;
 pub mod bundled;
+pub mod cleanup;
 pub mod config;
 pub mod csv_log;
 pub mod fault;
