@@ -2,7 +2,9 @@
 //! ([`crate::pipeline::generate`]; the sweep file format is [`crate::io::sweep`]).
 //!
 //! A point that fails is reported on stderr and in the JSON `failed` list, gets status `failed`
-//! in `labels.parquet`, and the others are still written. Exit 2 when every point fails.
+//! in `labels.parquet`, and the others are still written. Exit 2 when every point fails (the
+//! folder is then left as it was) or another `generate` holds the folder. Logs of an earlier
+//! sweep that this run did not write are removed and listed (`removed_stale`).
 
 use std::path::PathBuf;
 
@@ -24,7 +26,8 @@ pub struct Args {
     /// Sweep file (TOML).
     #[arg(long)]
     pub sweep: PathBuf,
-    /// Output folder: the logs and labels.parquet.
+    /// Output folder: the logs and labels.parquet. Locked for the run; logs of an earlier sweep
+    /// there that this run does not write are removed (and listed).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -70,6 +73,13 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         errln!("error: {file}: {e}");
         failed.push(json!({ "file": file, "error": e }));
     }
+    if !g.removed_stale.is_empty() {
+        errln!(
+            "warning: removed {} log(s) of an earlier sweep that labels.parquet no longer describes: {}",
+            g.removed_stale.len(),
+            g.removed_stale.join(", ")
+        );
+    }
     say_warnings(&g.warnings);
     let ok = logs.len();
     if json_out {
@@ -82,6 +92,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "labels": g.labels_path.display().to_string(),
             "out": args.out.display().to_string(),
             "warnings": g.warnings,
+            "removed_stale": g.removed_stale,
         }));
     } else {
         outln!(

@@ -44,6 +44,11 @@
 //! key that does not belong to its kind, a missing dimension or an unknown kind is an error
 //! naming the file and the key, before any log is made. The same sweep file gives the same
 //! points, in the same order, with the same seeds.
+//!
+//! Bounds, checked before any point is made: each `[random]` range has finite ends (and a
+//! finite width), and a sweep has at most [`MAX_SWEEP_POINTS`] points; the count is worked out
+//! from the list lengths, `replicates` and `draws` before anything is expanded, so
+//! `draws = 4000000000` is refused at once with its number instead of allocating.
 
 use std::path::{Path, PathBuf};
 
@@ -57,6 +62,11 @@ use super::scenario::{LoadedScenario, RunRequest, ScenarioError, load_scenario_f
 use super::source::{Source, relative_to};
 use crate::geometry::{Member, Relief};
 use crate::units::{m_from_mm, m_from_um};
+
+/// Most points a sweep may have: 100,000 (some 30 MB of points and labels, and days of
+/// simulation at a second per log). A larger sweep is refused with its number of points; split
+/// it into several sweeps with other seeds.
+pub const MAX_SWEEP_POINTS: usize = 100_000;
 
 /// The fault kind of a sweep that adds no fault.
 pub const NO_FAULT: &str = "none";
@@ -99,6 +109,33 @@ pub enum SweepError {
         path: PathBuf,
         /// The key, the value and what would be right.
         spec: FaultSpecError,
+    },
+    /// A `[random]` range with an end that is not finite, or a width that overflows.
+    #[error(
+        "{path}: {key} = [{low}, {high}]: the ends of a range must be finite numbers (and their difference finite)"
+    )]
+    Range {
+        /// The sweep file.
+        path: PathBuf,
+        /// The key (`random.speed_rpm`).
+        key: String,
+        /// Low end.
+        low: f64,
+        /// High end.
+        high: f64,
+    },
+    /// More points than a sweep may have.
+    #[error(
+        "{path}: the sweep has {points} points ({how}); at most {max} are allowed: split it into smaller sweeps",
+        max = MAX_SWEEP_POINTS
+    )]
+    TooLarge {
+        /// The sweep file.
+        path: PathBuf,
+        /// Points it would have (an `f64`: the product may not fit an integer).
+        points: f64,
+        /// The factors, as written (`grid: 1000 x 1000, replicates 1, draws 1`).
+        how: String,
     },
     /// The grid or the draws give no point.
     #[error("{path}: the sweep has no point (an empty list in [grid] or draws = 0)")]
@@ -330,6 +367,15 @@ impl SweepFile {
         }
         if let Some(r) = &self.random {
             random_faults(r).map_err(fault_err)?;
+            check_ranges(r, path)?;
+        }
+        let (count, how) = point_count(&self);
+        if count > MAX_SWEEP_POINTS as f64 {
+            return Err(SweepError::TooLarge {
+                path: path.to_path_buf(),
+                points: count,
+                how,
+            });
         }
         let points = expand(&self);
         if points.is_empty() {
@@ -344,6 +390,71 @@ impl SweepFile {
             points,
         })
     }
+}
+
+/// Checks that every range of `[random]` has finite ends and a finite width (a uniform draw
+/// from it is then defined).
+fn check_ranges(r: &RandomConfig, path: &Path) -> Result<(), SweepError> {
+    let ranges = [
+        ("pinion_shift", r.pinion_shift),
+        ("gear_shift", r.gear_shift),
+        ("relief_amount_um", r.relief_amount_um),
+        ("speed_rpm", r.speed_rpm),
+        ("torque_nm", r.torque_nm),
+        ("noise_m_per_s2", r.noise_m_per_s2),
+        ("damping_ratio", r.damping_ratio),
+        ("crack_depth_mm", r.crack_depth_mm),
+        ("spall_width_mm", r.spall_width_mm),
+        ("spall_length_mm", r.spall_length_mm),
+        ("lost_height_mm", r.lost_height_mm),
+    ];
+    for (key, range) in ranges {
+        if let Some([low, high]) = range
+            && !(low.is_finite() && high.is_finite() && (high - low).is_finite())
+        {
+            return Err(SweepError::Range {
+                path: path.to_path_buf(),
+                key: format!("random.{key}"),
+                low,
+                high,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The number of points `expand` would give (as `f64`, so no product overflows) and its
+/// factors in words, worked out without expanding anything.
+fn point_count(sweep: &SweepFile) -> (f64, String) {
+    let g = &sweep.grid;
+    let lists = [
+        g.pinion_shift.as_ref().map(Vec::len),
+        g.gear_shift.as_ref().map(Vec::len),
+        g.relief_amount_um.as_ref().map(Vec::len),
+        g.speed_rpm.as_ref().map(Vec::len),
+        g.torque_nm.as_ref().map(Vec::len),
+        g.noise_m_per_s2.as_ref().map(Vec::len),
+        g.damping_ratio.as_ref().map(Vec::len),
+        g.fault.as_ref().map(Vec::len),
+    ];
+    let given: Vec<usize> = lists.into_iter().flatten().collect();
+    let replicates = g.replicates.unwrap_or(1);
+    let draws = sweep.random.as_ref().map_or(1, |r| r.draws);
+    let count =
+        given.iter().map(|&n| n as f64).product::<f64>() * f64::from(replicates) * f64::from(draws);
+    let grid = if given.is_empty() {
+        "1".to_string()
+    } else {
+        given
+            .iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(" x ")
+    };
+    (
+        count,
+        format!("grid {grid}, replicates {replicates}, draws {draws}"),
+    )
 }
 
 /// Sets `slot` to a uniform draw from `range` `[low, high]` (to `low` when `high <= low`).

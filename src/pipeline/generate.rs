@@ -3,17 +3,20 @@
 //! Points run in parallel (rayon, all cores). A point that fails (bad geometry, sample rate too
 //! low, unstable dynamics) is kept as a failed [`PointResult`] with its reason, gets status
 //! `failed` in `labels.parquet`, and the others are still written; it is an error only when
-//! every point fails. The same sweep file gives the same logs, sample for sample.
+//! every point fails. The same sweep file gives the same logs, sample for sample. What the
+//! output folder already holds is dealt with as [`generate`] says.
 
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
+use crate::io::cleanup;
 use crate::io::scenario::RunRequest;
 use crate::io::sweep::SweepPlan;
 use crate::io::table::TableError;
 
-use super::labels::labels_table;
+use super::labels::{PointInputs, labels_table};
+use super::output_lock::OutputLock;
 use super::simulate::{RunOutcome, Simulation};
 use super::warnings::Warnings;
 use super::{Progress, one_line};
@@ -42,8 +45,18 @@ pub enum GenerateError {
         #[source]
         source: TableError,
     },
+    /// Another `gearcm generate` is writing into the folder.
+    #[error(
+        "{path}: another gearcm generate is writing into this folder (it holds the folder's lock): wait for it or give another --out"
+    )]
+    Locked {
+        /// The output folder.
+        path: PathBuf,
+    },
     /// No point gave a log.
-    #[error("{path}: every point of the sweep failed (see the messages above)")]
+    #[error(
+        "{path}: every point of the sweep failed (see the messages above); the output folder is left as it was"
+    )]
     AllFailed {
         /// The sweep file.
         path: PathBuf,
@@ -78,6 +91,9 @@ pub struct Generated {
     pub labels_path: PathBuf,
     /// The geometry's warnings, each once.
     pub warnings: Warnings,
+    /// Logs of an earlier sweep in the output folder that this run did not write, removed so
+    /// that `labels.parquet` describes exactly the logs beside it (file names, sorted).
+    pub removed_stale: Vec<String>,
 }
 
 impl Generated {
@@ -108,30 +124,29 @@ pub fn log_name(i: usize) -> String {
 }
 
 /// Runs `run(i, request)` for every point of `plan` in parallel, in sweep order; `Err` holds
-/// the one-line reason a point failed. Also returns each point's request (`None` where the
-/// point could not make one).
+/// the one-line reason a point failed. Each point's request is made in the worker that runs it
+/// and dropped after, so memory holds one request per thread, not one per point; what the
+/// labels need of it is returned (`None` where the point could not make one).
 pub fn run_points<T: Send>(
     plan: &SweepPlan,
     progress: &Progress<'_>,
     run: impl Fn(usize, &RunRequest) -> Result<T, String> + Sync,
-) -> (Vec<Result<T, String>>, Vec<Option<RunRequest>>) {
+) -> (Vec<Result<T, String>>, Vec<Option<PointInputs>>) {
     let at = plan.path.display().to_string();
-    let requests: Vec<Result<RunRequest, String>> = (0..plan.points.len())
-        .map(|i| plan.request(i).map_err(|e| format!("{at}: point {i}: {e}")))
-        .collect();
-    let results = requests
-        .par_iter()
-        .enumerate()
-        .map(|(i, request)| {
-            let result = match request {
-                Err(e) => Err(e.clone()),
-                Ok(request) => run(i, request).map_err(|e| format!("point {i}: {e}")),
+    (0..plan.points.len())
+        .into_par_iter()
+        .map(|i| {
+            let out = match plan.request(i) {
+                Err(e) => (Err(format!("{at}: point {i}: {e}")), None),
+                Ok(request) => (
+                    run(i, &request).map_err(|e| format!("point {i}: {e}")),
+                    Some(PointInputs::of(&request)),
+                ),
             };
             progress();
-            result
+            out
         })
-        .collect();
-    (results, requests.into_iter().map(Result::ok).collect())
+        .unzip()
 }
 
 /// Checks and runs one request into a log at `out`.
@@ -141,44 +156,68 @@ pub fn simulate_to_log(request: &RunRequest, out: &Path) -> Result<RunOutcome, S
     simulation.write_log(out).map_err(|e| one_line(&e))
 }
 
+/// Whether `name` is one of the names [`log_name`] gives (`log-` digits `.mcap`).
+fn is_log_name(name: &str) -> bool {
+    name.strip_prefix("log-")
+        .and_then(|n| n.strip_suffix(".mcap"))
+        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+}
+
 /// Runs the sweep into `out`: one MCAP log per point and `labels.parquet`.
+///
+/// What is already in `out` is not lost by accident:
+/// - the folder is locked for the run ([`OutputLock`]); a second `generate` into it is refused;
+/// - the logs are written into a hidden staging folder inside `out` and moved beside the labels
+///   only when at least one point gave a log: a run in which every point fails leaves `out`
+///   (its labels and logs) as it was;
+/// - when the new logs are moved in, `log-*.mcap` files of an earlier sweep that this run did not
+///   write (more points then, or a point that failed now) are removed and listed in
+///   [`Generated::removed_stale`], so `labels.parquet` describes exactly the logs beside it.
 pub fn generate(
     plan: &SweepPlan,
     out: &Path,
     progress: &Progress<'_>,
 ) -> Result<Generated, GenerateError> {
-    std::fs::create_dir_all(out).map_err(|source| GenerateError::Folder {
-        path: out.to_path_buf(),
-        source,
-    })?;
-    let (outcomes, requests) = run_points(plan, progress, |i, request| {
-        simulate_to_log(request, &out.join(log_name(i)))
+    let folder_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| GenerateError::Folder { path, source }
+    };
+    std::fs::create_dir_all(out).map_err(folder_err(out))?;
+    let _lock = OutputLock::acquire(out)?;
+    let staging = out.join(format!(".gearcm-staging-{}", std::process::id()));
+    if staging.exists() {
+        // Left by an earlier process with this id that was killed (SIGKILL): nothing of it is
+        // described by any labels.
+        std::fs::remove_dir_all(&staging).map_err(folder_err(&staging))?;
+    }
+    let staged = cleanup::create_dir(&staging).map_err(folder_err(&staging))?;
+    let (outcomes, inputs) = run_points(plan, progress, |i, request| {
+        simulate_to_log(request, &staging.join(log_name(i)))
     });
     let mut warnings = Warnings::default();
+    let pair = &plan.base.gear.spec.name;
     let results: Vec<PointResult> = outcomes
         .into_iter()
         .enumerate()
         .map(|(i, outcome)| {
-            let request = requests[i].as_ref();
-            if let (Ok(o), Some(r)) = (&outcome, request) {
-                warnings.add(&r.spec.name, &o.warnings);
+            if let Ok(o) = &outcome {
+                warnings.add(pair, &o.warnings);
             }
+            let label = match plan.points[i].added_fault() {
+                Some(f) if inputs[i].is_some() => f.kind.clone(),
+                _ => plan.base.file.label.clone(),
+            };
             PointResult {
                 file: log_name(i),
-                label: request.map_or_else(|| plan.base.file.label.clone(), |r| r.label.clone()),
+                label,
                 seed: plan.seed(i),
                 outcome,
             }
         })
         .collect();
-    let labels_path = out.join(LABELS_FILE);
-    labels_table(&plan.points, &results, &requests)
-        .write(&labels_path)
-        .map_err(|source| GenerateError::Labels {
-            path: labels_path.clone(),
-            source,
-        })?;
     if results.iter().all(|r| r.outcome.is_err()) {
+        let _ = std::fs::remove_dir_all(&staging);
+        drop(staged);
         return Err(GenerateError::AllFailed {
             path: plan.path.clone(),
             failures: results
@@ -187,11 +226,50 @@ pub fn generate(
                 .collect(),
         });
     }
+    let labels_path = out.join(LABELS_FILE);
+    // From here the folder changes: first the old labels go, so no moment shows labels that
+    // describe other logs than those beside them.
+    match std::fs::remove_file(&labels_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(GenerateError::Folder {
+                path: labels_path,
+                source: e,
+            });
+        }
+        _ => {}
+    }
+    let written: std::collections::BTreeSet<&str> = results
+        .iter()
+        .filter(|r| r.outcome.is_ok())
+        .map(|r| r.file.as_str())
+        .collect();
+    for name in &written {
+        std::fs::rename(staging.join(name), out.join(name)).map_err(folder_err(&out.join(name)))?;
+    }
+    let mut removed_stale = Vec::new();
+    for entry in std::fs::read_dir(out).map_err(folder_err(out))? {
+        let entry = entry.map_err(folder_err(out))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if is_log_name(&name) && !written.contains(name.as_str()) {
+            std::fs::remove_file(entry.path()).map_err(folder_err(&entry.path()))?;
+            removed_stale.push(name);
+        }
+    }
+    removed_stale.sort();
+    let _ = std::fs::remove_dir_all(&staging);
+    drop(staged);
+    labels_table(&plan.points, &results, &inputs)
+        .write(&labels_path)
+        .map_err(|source| GenerateError::Labels {
+            path: labels_path.clone(),
+            source,
+        })?;
     Ok(Generated {
         name: plan.file.name.clone(),
         out: out.to_path_buf(),
         results,
         labels_path,
         warnings,
+        removed_stale,
     })
 }

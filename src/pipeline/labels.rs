@@ -10,12 +10,56 @@ use super::generate::PointResult;
 use super::simulate::RunOutcome;
 use crate::units::um_from_m;
 
-/// The labels table of a sweep: `points`, what each gave and the run each asked for (`None`
-/// where the point could not make a run).
+/// What the labels say of the run a point asked for: the values set on the base scenario.
+/// Kept instead of the whole [`RunRequest`] (gear pair, scenario, texts: kilobytes per point),
+/// so a large sweep's memory holds a few numbers per point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointInputs {
+    /// Pinion shift coefficient.
+    pub pinion_shift: f64,
+    /// Gear shift coefficient.
+    pub gear_shift: f64,
+    /// Tip relief amount of the pinion (um; 0: none).
+    pub relief_amount_um: f64,
+    /// Pinion speed (rpm).
+    pub speed_rpm: f64,
+    /// Pinion torque (N m).
+    pub torque_nm: f64,
+    /// Sensor noise RMS (m/s^2).
+    pub noise_m_per_s2: f64,
+    /// Mesh damping ratio.
+    pub damping_ratio: f64,
+    /// Duration (s).
+    pub duration_s: f64,
+}
+
+impl PointInputs {
+    /// The values of `request`.
+    pub fn of(request: &RunRequest) -> Self {
+        let s = &request.scenario;
+        Self {
+            pinion_shift: request.spec.pinion.shift_coeff,
+            gear_shift: request.spec.gear.shift_coeff,
+            relief_amount_um: request
+                .spec
+                .pinion
+                .tip_relief
+                .map_or(0.0, |r| um_from_m(r.amount_m)),
+            speed_rpm: s.operating.speed_rpm,
+            torque_nm: s.operating.torque_nm,
+            noise_m_per_s2: s.signal.noise_m_per_s2,
+            damping_ratio: s.dynamics.damping_ratio,
+            duration_s: s.signal.duration_s,
+        }
+    }
+}
+
+/// The labels table of a sweep: `points`, what each gave and the values of the run each asked
+/// for (`None` where the point could not make a run).
 pub fn labels_table(
     points: &[SweepPoint],
     results: &[PointResult],
-    requests: &[Option<RunRequest>],
+    requests: &[Option<PointInputs>],
 ) -> Table {
     let f64s = |f: &dyn Fn(usize) -> Option<f64>| {
         Column::F64(
@@ -57,45 +101,23 @@ pub fn labels_table(
                 .collect(),
         ),
     );
-    t.push(
-        "pinion_shift",
-        f64s(&|i| input(i).map(|x| x.spec.pinion.shift_coeff)),
-    );
-    t.push(
-        "gear_shift",
-        f64s(&|i| input(i).map(|x| x.spec.gear.shift_coeff)),
-    );
+    t.push("pinion_shift", f64s(&|i| input(i).map(|x| x.pinion_shift)));
+    t.push("gear_shift", f64s(&|i| input(i).map(|x| x.gear_shift)));
     t.push(
         "relief_amount_um",
-        f64s(&|i| {
-            input(i).map(|x| {
-                x.spec
-                    .pinion
-                    .tip_relief
-                    .map_or(0.0, |r| um_from_m(r.amount_m))
-            })
-        }),
+        f64s(&|i| input(i).map(|x| x.relief_amount_um)),
     );
-    t.push(
-        "speed_rpm",
-        f64s(&|i| input(i).map(|x| x.scenario.operating.speed_rpm)),
-    );
-    t.push(
-        "torque_nm",
-        f64s(&|i| input(i).map(|x| x.scenario.operating.torque_nm)),
-    );
+    t.push("speed_rpm", f64s(&|i| input(i).map(|x| x.speed_rpm)));
+    t.push("torque_nm", f64s(&|i| input(i).map(|x| x.torque_nm)));
     t.push(
         "noise_m_per_s2",
-        f64s(&|i| input(i).map(|x| x.scenario.signal.noise_m_per_s2)),
+        f64s(&|i| input(i).map(|x| x.noise_m_per_s2)),
     );
     t.push(
         "damping_ratio",
-        f64s(&|i| input(i).map(|x| x.scenario.dynamics.damping_ratio)),
+        f64s(&|i| input(i).map(|x| x.damping_ratio)),
     );
-    t.push(
-        "duration_s",
-        f64s(&|i| input(i).map(|x| x.scenario.signal.duration_s)),
-    );
+    t.push("duration_s", f64s(&|i| input(i).map(|x| x.duration_s)));
     t.push(
         "fault_kind",
         Column::Str(

@@ -24,6 +24,7 @@ pub mod extract;
 pub mod flag_table;
 pub mod generate;
 pub mod labels;
+pub mod output_lock;
 pub mod recording;
 pub mod report;
 pub mod simulate;

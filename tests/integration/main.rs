@@ -19,6 +19,7 @@ mod identity;
 mod in_memory;
 mod installed;
 mod mcap_io;
+mod no_loss;
 mod report;
 mod report_browser;
 mod signal;
