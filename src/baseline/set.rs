@@ -21,6 +21,11 @@ pub struct FeatureRecord {
     pub shaft_hz: Option<f64>,
     /// Load of the window (N·m) where the log says, the load coordinate of the operating bin.
     pub load_nm: Option<f64>,
+    /// Load of the operating point in `load_unit` (the torque in N m for gearcm logs, else a
+    /// manifest's or `--load`'s value), the variable a conditioned baseline follows.
+    pub load: Option<f64>,
+    /// Unit of `load` (empty: none given).
+    pub load_unit: String,
     /// Feature values, aligned with [`FeatureSet::names`].
     pub values: Vec<f64>,
 }
@@ -55,6 +60,8 @@ impl FeatureSet {
                 window_start_s: r.window_start_s,
                 shaft_hz: r.features.shaft_frequency_hz.filter(|f| f.is_finite()),
                 load_nm: r.load_nm.filter(|f| f.is_finite()),
+                load: r.load.filter(|f| f.is_finite()),
+                load_unit: r.load_unit.clone(),
                 values: r
                     .values()
                     .iter()
@@ -82,6 +89,15 @@ impl FeatureSet {
                 values[idx[k]] = v;
             }
             self.records.push(FeatureRecord { values, ..r });
+        }
+    }
+
+    /// Gives every window the load `load` in `unit` (an operating point given for a whole
+    /// feature table).
+    pub fn set_load(&mut self, load: f64, unit: &str) {
+        for r in &mut self.records {
+            r.load = Some(load);
+            r.load_unit = unit.to_string();
         }
     }
 

@@ -8,14 +8,13 @@ use anyhow::bail;
 use serde_json::json;
 
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions, DEFAULT_MIN_WINDOWS, FeatureSet};
-use crate::features::FEATURE_SCHEMA_VERSION;
 use crate::io::baseline_file::write_baseline;
-use crate::io::feature_table::read_feature_table;
 use crate::io::scenario::load_scenario;
 use crate::pipeline::Warnings;
 use crate::pipeline::baseline::{ModelRuns, model_baseline};
+use crate::pipeline::compare::read_table;
 
-use super::common::{identity, progress_bar};
+use super::common::{OperatingArgs, identity, operating, progress_bar};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm baseline`.
@@ -69,6 +68,9 @@ pub struct Args {
     /// Model-based: loads drawn within +- this percentage of the scenario's.
     #[arg(long, default_value_t = 15.0)]
     pub load_spread_pct: f64,
+    /// The operating point of each feature table (the load of its windows).
+    #[command(flatten)]
+    pub operating: OperatingArgs,
 }
 
 /// Runs `gearcm baseline`.
@@ -128,9 +130,10 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 "no feature table given: `gearcm baseline TABLE.parquet... --out B.json` (or --model --scenario S.toml)"
             );
         }
+        let points = operating(&args.operating, &args.tables)?;
         let mut set = FeatureSet::default();
         for t in &args.tables {
-            set.merge(read_feature_table(t, FEATURE_SCHEMA_VERSION)?);
+            set.merge(read_table(t, &points)?);
         }
         let gear = match &args.gear {
             Some(g) => Some(identity(g)?),

@@ -8,9 +8,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
 use crate::baseline::{Baseline, GearIdentity};
+use crate::features::{OperatingPoint, OperatingPoints};
 use crate::flags::LogVerdict;
 use crate::io::config::load_gear_file;
 use crate::io::csv_log::is_csv_path;
+use crate::io::manifest::read_manifest;
 use crate::pipeline::baseline::gear_identity;
 use crate::pipeline::extract::{ExtractSettings, Extracted};
 
@@ -36,6 +38,46 @@ pub struct InputArgs {
     /// Constant pinion shaft speed (Hz, revolutions per second); overrides the tacho.
     #[arg(long)]
     pub shaft_hz: Option<f64>,
+    /// The operating point of each input.
+    #[command(flatten)]
+    pub operating: OperatingArgs,
+}
+
+/// The operating point of the inputs (shared by `features`, `baseline`, `compare` and
+/// `report`): a manifest, or one load for all.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct OperatingArgs {
+    /// Operating-point manifest (CSV, header `file,load` plus any of `load_unit`,
+    /// `speed_rpm`, `asset_id`, `label`, `start_time_utc`): one row per input, matched by the
+    /// path as given or by the file name.
+    #[arg(long, conflicts_with = "load")]
+    pub manifest: Option<PathBuf>,
+    /// One load for every input of the call, in --load-unit.
+    #[arg(long, allow_hyphen_values = true)]
+    pub load: Option<f64>,
+    /// Unit of --load (`%`, `N m`, `kW`, ...).
+    #[arg(long, requires = "load")]
+    pub load_unit: Option<String>,
+}
+
+/// The operating points of `inputs` from `--manifest` or `--load` (none: each log keeps its
+/// own).
+pub(crate) fn operating(args: &OperatingArgs, inputs: &[PathBuf]) -> CliResult<OperatingPoints> {
+    if let Some(m) = &args.manifest {
+        return Ok(read_manifest(m)?.assign(inputs)?);
+    }
+    match args.load {
+        Some(l) if !l.is_finite() => bail!("--load {l}: the load must be a finite number"),
+        Some(l) => Ok(OperatingPoints::uniform(
+            inputs.iter().map(|p| p.display().to_string()),
+            &OperatingPoint {
+                load: Some(l),
+                load_unit: args.load_unit.clone().unwrap_or_default(),
+                ..OperatingPoint::default()
+            },
+        )),
+        None => Ok(OperatingPoints::none()),
+    }
 }
 
 /// The feature-stage settings of the flags, checked against the logs to read.

@@ -12,7 +12,7 @@ use crate::pipeline::compare::{compare_inputs, is_table};
 use crate::pipeline::flag_table::flag_table;
 use crate::pipeline::report::write_analysis_logs;
 
-use super::common::{InputArgs, check_gear, progress_bar, settings, verdict_json};
+use super::common::{InputArgs, check_gear, operating, progress_bar, settings, verdict_json};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm compare`.
@@ -117,7 +117,15 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         "{bar:30} {pos}/{len} files {msg}",
         json_out,
     );
-    let compared = compare_inputs(&args.inputs, &settings, &baseline, options, &|| bar.inc(1));
+    let points = operating(&args.input.operating, &args.inputs)?;
+    let compared = compare_inputs(
+        &args.inputs,
+        &settings,
+        &points,
+        &baseline,
+        options,
+        &|| bar.inc(1),
+    );
     bar.finish_and_clear();
     for note in &compared.notes {
         errln!("warning: {note}");

@@ -20,6 +20,7 @@ use anyhow::{Context, bail};
 use serde_json::json;
 
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions, FeatureSet};
+use crate::features::OperatingPoints;
 use crate::flags::CompareOptions;
 use crate::io::baseline_file::write_baseline;
 use crate::io::bundled;
@@ -174,6 +175,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let compared = compare_inputs(
         &check_logs,
         &settings,
+        &OperatingPoints::none(),
         &baseline,
         CompareOptions::default(),
         &no_progress,

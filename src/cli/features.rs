@@ -11,7 +11,7 @@ use crate::features::FEATURE_SCHEMA_VERSION;
 use crate::io::feature_table::table_from_rows;
 use crate::pipeline::extract::{Extracted, extract_files};
 
-use super::common::{InputArgs, progress_bar, say_extracted, settings};
+use super::common::{InputArgs, operating, progress_bar, say_extracted, settings};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm features`.
@@ -20,6 +20,8 @@ use super::{CliResult, print_json};
     after_help = "Examples:\n  gearcm features run.mcap --out features.parquet\n  \
 gearcm features logs/*.mcap --gear datasets/gears/spur-22-133.toml --window-s 0.5 --out f.parquet --json\n  \
 gearcm features h30hz0.csv.gz --sample-rate-hz 12800 --out f.csv\n  \
+gearcm features gfd/*.csv.gz --sample-rate-hz 12800 --manifest datasets/gfd/manifest.csv --out f.csv\n  \
+gearcm features bench.csv --sample-rate-hz 20000 --load 40 --load-unit % --out f.parquet\n  \
 gearcm features bench.csv --sample-rate-hz 20000 --gear datasets/gears/spur-19-48.toml --shaft-hz 25 --out f.parquet\n\n\
 Speed: --shaft-hz (constant pinion speed) if given, else the MCAP /tacho pulse train, else \
 detected in each window's spectrum (tacholess). Without tooth counts (--gear, or the gear text \
@@ -46,7 +48,9 @@ pub fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         "{bar:30} {pos}/{len} files {msg}",
         json_out,
     );
-    let extracted = extract_files(&args.logs, &settings, &|| bar.inc(1));
+    let points = operating(&args.input.operating, &args.logs)?;
+    let mut extracted = extract_files(&args.logs, &settings, &|| bar.inc(1));
+    points.apply_rows(&mut extracted.rows);
     bar.finish_and_clear();
     say_extracted(&extracted);
     let Extracted {

@@ -10,7 +10,7 @@ use crate::io::baseline_file::read_baseline;
 use crate::pipeline::compare::{compare_inputs, is_table};
 use crate::pipeline::report::{report_data, write_analysis_logs, write_report};
 
-use super::common::{InputArgs, check_gear, progress_bar, settings};
+use super::common::{InputArgs, check_gear, operating, progress_bar, settings};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm report`.
@@ -58,9 +58,11 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let logs: Vec<&PathBuf> = a.inputs.iter().filter(|p| !is_table(p)).collect();
     let settings = settings(&a.input, &logs)?;
     let bar = progress_bar(a.inputs.len(), "{bar:30} {pos}/{len} files {msg}", json_out);
+    let points = operating(&a.input.operating, &a.inputs)?;
     let compared = compare_inputs(
         &a.inputs,
         &settings,
+        &points,
         &baseline,
         CompareOptions::default(),
         &|| bar.inc(1),

@@ -15,6 +15,7 @@
 
 mod extractor;
 mod kinematics;
+mod operating;
 mod row;
 mod time;
 mod tsa;
@@ -23,6 +24,7 @@ pub use extractor::{Extractor, ExtractorConfig, Na4State, RunState};
 pub use kinematics::{
     DetectedLine, Kinematics, MIN_LINE_PROMINENCE, MIN_TEETH, SpeedSource, detect_fundamental,
 };
+pub use operating::{OperatingPoint, OperatingPoints, TORQUE_LOAD_UNIT};
 pub use row::{
     ColumnRole, ColumnSpec, FEATURE_SCHEMA_VERSION, FeatureRow, FeatureRowNames, FeatureValue,
     ValueKind, WindowFeatureNames, WindowFeatures,

@@ -14,8 +14,10 @@
 //!   monitored-feature list, the diagnosis, the analysis-log topics and the dashboards name
 //!   features through the compiler instead of spelling them again.
 
-/// Version of the feature table's layout, written in its `schema_version` column.
-pub const FEATURE_SCHEMA_VERSION: u64 = 2;
+/// Version of the feature table's layout, written in its `schema_version` column. Version 3
+/// added the operating point of each window (`load`, `load_unit`, `speed_rpm`, `asset_id`)
+/// after `load_nm`; version 2 renamed the head's count of non-finite samples.
+pub const FEATURE_SCHEMA_VERSION: u64 = 3;
 
 /// What a column of the feature table is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -398,6 +400,16 @@ pub struct FeatureRow {
     pub window_start_utc_us: Option<i64>,
     /// Pinion torque of the run (N m), where the log's metadata gives it.
     pub load_nm: Option<f64>,
+    /// Load of the operating point in [`FeatureRow::load_unit`]: the torque of a gearcm log
+    /// (N m), or the value a manifest or `--load` gives (a percentage, kW, ...).
+    pub load: Option<f64>,
+    /// Unit of [`FeatureRow::load`] (empty when there is no load).
+    pub load_unit: String,
+    /// Shaft speed of the window (rpm): measured (tacho, `--shaft-hz`, tacholess detection)
+    /// where known, else the manifest's.
+    pub speed_rpm: Option<f64>,
+    /// The machine the log comes from (a manifest's `asset_id`), empty when unknown.
+    pub asset_id: String,
     /// The log's label (metadata), empty when none.
     pub label: String,
     /// The window's features.
@@ -417,6 +429,15 @@ row_head! {
     [identification] window_start_utc_us: UtcMicros = |r| r.window_start_utc_us,
     /// Pinion torque of the run (N m); null where unknown.
     [identification] load_nm: Float = |r| r.load_nm,
+    /// Load of the operating point, in `load_unit`; null where unknown.
+    [identification] load: Float = |r| r.load,
+    /// Unit of `load` (`N m` for gearcm logs, else as the manifest or `--load-unit` says).
+    [identification] load_unit: Text = |r| &r.load_unit,
+    /// Shaft speed of the window (rpm): measured where known, else the manifest's; null where
+    /// unknown.
+    [identification] speed_rpm: Float = |r| r.speed_rpm,
+    /// The machine the log comes from; empty when unknown.
+    [identification] asset_id: Text = |r| &r.asset_id,
     /// The log's label.
     [identification] label: Text = |r| &r.label,
     /// NaN or infinite samples of the window (the `nonfinite_count` feature, kept under this

@@ -1,5 +1,5 @@
 //! The datasets compiled into the binary: every gear file, scenario and sweep of the source
-//! tree's `datasets/` folder.
+//! tree's `datasets/` folder, and the manifest of the GFD files (`gfd/manifest.csv`).
 //!
 //! With them `gearcm demo` runs from any directory (an installed binary has no checkout next to
 //! it), and `gearcm datasets export DIR` writes them out as a starting point for one's own.
@@ -36,6 +36,7 @@ pub const FILES: &[(&str, &str)] = bundle![
     "gears/spur-22-133-relief.toml",
     "gears/spur-22-133-spall.toml",
     "gears/spur-22-133.toml",
+    "gfd/manifest.csv",
     "scenarios/seed000-broken.toml",
     "scenarios/seed000-crack-2mm.toml",
     "scenarios/seed000-healthy-1480rpm.toml",

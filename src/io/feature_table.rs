@@ -108,7 +108,8 @@ pub enum FeatureTableError {
 
 /// Reads a feature table into windows; `expected_schema` is the feature-table version this
 /// gearcm writes. Every numeric column other than the identification ones becomes a feature;
-/// `shaft_frequency_hz` also gives each window's speed and `load_nm` its load.
+/// `shaft_frequency_hz` also gives each window's speed, `load_nm` its torque and `load` (in
+/// `load_unit`) the load of its operating point.
 pub fn read_feature_table(
     path: &Path,
     expected_schema: u64,
@@ -167,6 +168,8 @@ fn table_to_set(
     }
     let speeds = number(WindowFeatures::NAMES.shaft_frequency_hz);
     let loads = number(n.load_nm);
+    let op_loads = number(n.load);
+    let load_units = text(n.load_unit).ok();
     let mut names = Vec::new();
     let mut cols = Vec::new();
     for (name, _) in &table.columns {
@@ -188,6 +191,11 @@ fn table_to_set(
             window_start_s: starts[i],
             shaft_hz: speeds.as_ref().map(|v| v[i]).filter(|f| f.is_finite()),
             load_nm: loads.as_ref().map(|v| v[i]).filter(|f| f.is_finite()),
+            load: op_loads.as_ref().map(|v| v[i]).filter(|f| f.is_finite()),
+            load_unit: load_units
+                .as_ref()
+                .map(|u| u[i].clone())
+                .unwrap_or_default(),
             values: cols.iter().map(|c| c[i]).collect(),
         })
         .collect();

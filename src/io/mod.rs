@@ -8,6 +8,7 @@ pub mod config;
 pub mod csv_log;
 pub mod fault;
 pub mod feature_table;
+pub mod manifest;
 pub mod mcap;
 pub mod scenario;
 pub mod source;

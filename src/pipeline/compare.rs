@@ -5,9 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::baseline::{Baseline, FeatureSet};
-use crate::features::FEATURE_SCHEMA_VERSION;
+use crate::features::{FEATURE_SCHEMA_VERSION, OperatingPoints};
 use crate::flags::{CompareOptions, LogVerdict, compare, unanalysed_log};
-use crate::io::feature_table::{is_feature_csv, read_feature_table};
+use crate::io::feature_table::{FeatureTableError, is_feature_csv, read_feature_table};
 
 use super::Progress;
 use super::extract::{ChannelPlot, ExtractSettings, Extracted, extract_files};
@@ -34,6 +34,20 @@ pub fn is_table(path: &Path) -> bool {
         .unwrap_or("")
         .to_ascii_lowercase();
     ext == "parquet" || (ext == "csv" && is_feature_csv(path))
+}
+
+/// The windows of the feature table `path`, with the load `operating` gives it (if any).
+pub fn read_table(
+    path: &Path,
+    operating: &OperatingPoints,
+) -> Result<FeatureSet, FeatureTableError> {
+    let mut set = read_feature_table(path, FEATURE_SCHEMA_VERSION)?;
+    if let Some(p) = operating.get(&path.display().to_string())
+        && let Some(l) = p.load
+    {
+        set.set_load(l, &p.load_unit);
+    }
+    Ok(set)
 }
 
 /// The extracted features that can be judged against `baseline`, and the logs that cannot
@@ -95,11 +109,12 @@ pub fn verdicts(
     verdicts
 }
 
-/// Reads `inputs` (raw logs through the feature stage with `settings`, tables as they are)
-/// and compares them with `baseline`.
+/// Reads `inputs` (raw logs through the feature stage with `settings`, tables as they are),
+/// gives them the operating points of `operating` and compares them with `baseline`.
 pub fn compare_inputs(
     inputs: &[PathBuf],
     settings: &ExtractSettings,
+    operating: &OperatingPoints,
     baseline: &Baseline,
     options: CompareOptions,
     progress: &Progress<'_>,
@@ -109,7 +124,7 @@ pub fn compare_inputs(
     let mut failed: Vec<(String, String)> = Vec::new();
     let mut notes = Vec::new();
     for t in &tables {
-        match read_feature_table(t, FEATURE_SCHEMA_VERSION) {
+        match read_table(t, operating) {
             Ok(s) => set.merge(s),
             Err(e) => {
                 notes.push(e.to_string());
@@ -119,7 +134,8 @@ pub fn compare_inputs(
     }
     let mut plots = Vec::new();
     if !logs.is_empty() {
-        let extracted = extract_files(&logs, settings, progress);
+        let mut extracted = extract_files(&logs, settings, progress);
+        operating.apply_rows(&mut extracted.rows);
         plots = extracted.plots.clone();
         notes.extend(extracted.discontinuities.iter().cloned());
         notes.extend(

@@ -5,7 +5,9 @@
 //! A window left shorter at the end of a channel, or before a gap in its sample indices, is
 //! dropped and counted; samples that overlap ones already seen are skipped.
 
-use crate::features::{Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState};
+use crate::features::{
+    Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState, TORQUE_LOAD_UNIT,
+};
 
 use super::extract::{ChannelPlot, ExtractError};
 
@@ -149,6 +151,17 @@ impl ChannelWindows {
                         .start_time_ns
                         .map(|t0| (t0 / 1000) as i64 + (window_start_s * 1e6).round() as i64),
                     load_nm: self.load_nm,
+                    load: self.load_nm,
+                    load_unit: if self.load_nm.is_some() {
+                        TORQUE_LOAD_UNIT.to_string()
+                    } else {
+                        String::new()
+                    },
+                    speed_rpm: features
+                        .shaft_frequency_hz
+                        .filter(|f| f.is_finite())
+                        .map(|f| f * 60.0),
+                    asset_id: String::new(),
                     label: self.label.clone(),
                     features,
                 });

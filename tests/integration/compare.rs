@@ -15,6 +15,8 @@ fn record(file: &str, channel: &str, t: f64, shaft_hz: f64, values: Vec<f64>) ->
         window_start_s: t,
         shaft_hz: Some(shaft_hz),
         load_nm: None,
+        load: None,
+        load_unit: String::new(),
         values,
     }
 }

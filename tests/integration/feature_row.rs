@@ -59,6 +59,10 @@ pub(crate) fn sample_rows() -> Vec<FeatureRow> {
                 window_start_s: t0,
                 window_start_utc_us: Some(1_700_000_000_000_000 + (t0 * 1e6).round() as i64),
                 load_nm: (c == 0).then_some(250.0),
+                load: (c == 0).then_some(250.0),
+                load_unit: if c == 0 { "N m".into() } else { String::new() },
+                speed_rpm: Some(1500.0),
+                asset_id: "gearbox-7".into(),
                 label: "healthy".into(),
                 features,
             });
@@ -82,6 +86,10 @@ fn assert_same_set(got: &FeatureSet, want: &FeatureSet) {
         );
         assert_eq!(g.shaft_hz.map(f64::to_bits), w.shaft_hz.map(f64::to_bits));
         assert_eq!(g.load_nm.map(f64::to_bits), w.load_nm.map(f64::to_bits));
+        assert_eq!(
+            (g.load.map(f64::to_bits), &g.load_unit),
+            (w.load.map(f64::to_bits), &w.load_unit)
+        );
         for ((name, a), b) in got.names.iter().zip(&g.values).zip(&w.values) {
             assert!(
                 same(*a, *b),

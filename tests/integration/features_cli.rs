@@ -145,7 +145,7 @@ fn csv_gz_gives_rows_per_channel_and_window_with_closed_form_rms() {
     assert_eq!(num(&rows[1], "nonfinite_samples"), 0.0);
     for r in &rows {
         assert_eq!(r["unit"], "unknown");
-        assert_eq!(r["schema_version"], "2");
+        assert_eq!(r["schema_version"], "3");
         assert!(r["file"].ends_with("tone.csv.gz"));
     }
 }
@@ -211,6 +211,11 @@ fn parquet_table_has_the_interface_columns() {
         "schema_version",
         "speed_source",
         "nonfinite_samples",
+        "load_nm",
+        "load",
+        "load_unit",
+        "speed_rpm",
+        "asset_id",
     ] {
         assert!(
             names.iter().any(|n| n == c),

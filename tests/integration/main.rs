@@ -18,6 +18,7 @@ mod identity;
 mod in_memory;
 mod installed;
 mod mcap_io;
+mod operating;
 mod report;
 mod report_browser;
 mod signal;
