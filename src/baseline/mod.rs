@@ -5,15 +5,19 @@
 //! - `set`: the windows of feature values the baseline is built from ([`FeatureSet`]);
 //! - `star`: NA4* and FM4* against the healthy TSA variances of a bin
 //!   ([`apply_star_metrics`]);
+//! - `conditioned`: the healthy centre and spread of each feature as functions of the load
+//!   ([`LoadModel`], built with `--condition load`);
 //! - this module: [`Baseline::build`], the operating bins and their look-up.
 
+mod conditioned;
 mod set;
 mod star;
 mod stats;
 
+pub use conditioned::{LoadCurve, LoadModel, LoadNodes, NODE_MIN_WINDOWS, OutsideRange};
 pub use set::{FeatureRecord, FeatureSet};
 pub use star::{ShaftVariances, apply_star_metrics};
-pub use stats::{BaselineError, MAD_TO_SIGMA, RobustStats, quantile_sorted};
+pub use stats::{BaselineError, MAD_TO_SIGMA, RobustStats, Z95, quantile_sorted};
 
 use crate::features::{ColumnRole, FeatureRow, WindowFeatures};
 
@@ -89,6 +93,10 @@ pub struct OperatingBin {
     pub features: std::collections::BTreeMap<String, RobustStats>,
     /// Healthy TSA variances for NA4* and FM4*.
     pub variances: ShaftVariances,
+    /// The features as functions of load (`--condition load` with two or more load nodes);
+    /// absent: the pooled `features` hold at every load.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_model: Option<LoadModel>,
 }
 
 /// Settings of [`Baseline::build`].
@@ -100,6 +108,8 @@ pub struct BaselineOptions {
     pub load_bin_width_nm: Option<f64>,
     /// Windows a bin needs before its statistics are trusted.
     pub min_windows: u64,
+    /// Model each bin's features as functions of the windows' `load` ([`LoadModel`]).
+    pub condition_on_load: bool,
 }
 
 impl Default for BaselineOptions {
@@ -108,6 +118,7 @@ impl Default for BaselineOptions {
             speed_bin_rel_width: 0.1,
             load_bin_width_nm: None,
             min_windows: DEFAULT_MIN_WINDOWS,
+            condition_on_load: false,
         }
     }
 }
@@ -141,6 +152,10 @@ pub struct Baseline {
     /// How a model-based baseline was simulated (free-form key/value pairs).
     #[serde(default)]
     pub model: std::collections::BTreeMap<String, String>,
+    /// The operating variables the bins' statistics follow (`["load"]` with `--condition
+    /// load`; the range is each bin's `load_model`); absent: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditioned_on: Vec<String>,
 }
 
 /// Why a baseline cannot be built or used.
@@ -279,6 +294,7 @@ impl Baseline {
                 files: files.len() as u64,
                 features: Default::default(),
                 variances,
+                load_model: None,
             });
         }
         // NA4* and FM4* of the healthy windows against their own bin's variances.
@@ -306,6 +322,10 @@ impl Baseline {
                     bins[b].features.insert(name.clone(), s);
                 }
             }
+            if options.condition_on_load {
+                let note = condition_bin(&set, idx, &mut bins[b]);
+                warnings.extend(note);
+            }
             let bin = &bins[b];
             if bin.windows < options.min_windows {
                 warnings.push(format!(
@@ -331,6 +351,11 @@ impl Baseline {
             bins,
             warnings,
             model: Default::default(),
+            conditioned_on: if options.condition_on_load {
+                vec!["load".to_string()]
+            } else {
+                Vec::new()
+            },
         })
     }
 
@@ -375,6 +400,67 @@ impl Baseline {
             }
         }
     }
+}
+
+/// Gives `bin` (windows `idx` of `set`) its [`LoadModel`] when its windows have loads in one
+/// unit at two or more load nodes; otherwise a warning saying why it keeps pooled statistics
+/// (none for a single operating point).
+fn condition_bin(set: &FeatureSet, idx: &[usize], bin: &mut OperatingBin) -> Option<String> {
+    let recs: Vec<&FeatureRecord> = idx.iter().map(|&i| &set.records[i]).collect();
+    let without = recs.iter().filter(|r| r.load.is_none()).count();
+    if without > 0 {
+        return Some(format!(
+            "channel `{}` at {}: {without} of {} windows have no load, so its statistics do not follow the load (give the tables' loads with --manifest or --load)",
+            bin.channel,
+            describe_speed(bin),
+            recs.len()
+        ));
+    }
+    let unit = recs[0].load_unit.clone();
+    if let Some(other) = recs.iter().find(|r| r.load_unit != unit) {
+        return Some(format!(
+            "channel `{}` at {}: loads in `{unit}` and `{}`: its statistics do not follow the load",
+            bin.channel,
+            describe_speed(bin),
+            other.load_unit
+        ));
+    }
+    let loads: Vec<f64> = recs.iter().map(|r| r.load.unwrap_or(f64::NAN)).collect();
+    let files: Vec<&str> = recs.iter().map(|r| r.file.as_str()).collect();
+    let nodes = LoadModel::nodes(&loads, &files)?;
+    let mut features = std::collections::BTreeMap::new();
+    for (c, name) in set.names.iter().enumerate() {
+        if !has_statistics(name) {
+            continue;
+        }
+        let values: Vec<f64> = idx.iter().map(|&i| set.records[i].values[c]).collect();
+        if let Some(curve) = LoadModel::curve(&values, &loads, &nodes.of, &nodes.loads) {
+            features.insert(name.clone(), curve);
+        }
+    }
+    let lo = loads.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = loads.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    bin.load_model = Some(LoadModel {
+        variable: "load".to_string(),
+        unit,
+        range: [lo, hi],
+        nodes: nodes.loads,
+        node_windows: nodes.windows,
+        node_files: nodes.files,
+        features,
+    });
+    None
+}
+
+/// The statistics of feature `name` for a window at `load` in `bin`: the load model's at that
+/// load where the bin has one for the feature, else the pooled ones.
+pub fn stats_for(bin: &OperatingBin, name: &str, load: Option<f64>) -> Option<RobustStats> {
+    if let (Some(m), Some(l)) = (&bin.load_model, load)
+        && let Some(curve) = m.features.get(name)
+    {
+        return Some(curve.stats_at(l));
+    }
+    bin.features.get(name).copied()
 }
 
 /// The speed of a bin in words.

@@ -13,6 +13,9 @@
 /// `1 / Phi^-1(3/4)`: makes the MAD a consistent estimator of a Gaussian standard deviation.
 pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
 
+/// `Phi^-1(0.95)`: the 95 % quantile of a standard Gaussian, 1.645 standard deviations.
+pub const Z95: f64 = 1.644_853_626_951_472_2;
+
 /// Robust summary of one feature's healthy values.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RobustStats {

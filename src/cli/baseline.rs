@@ -22,7 +22,9 @@ use super::{CliResult, print_json, say_warnings};
 #[command(
     after_help = "Examples:\n  gearcm baseline healthy.parquet --out baseline.json\n  \
 gearcm baseline fleet/*.parquet --gear datasets/gears/spur-22-133.toml --speed-bin-pct 5 --out b.json --json\n  \
-gearcm baseline --model --scenario datasets/scenarios/seed000-healthy.toml --out model-baseline.json\n\n\
+gearcm baseline --model --scenario datasets/scenarios/seed000-healthy.toml --out model-baseline.json\n  \
+gearcm baseline gfd/h30hz0.csv gfd/h30hz30.csv gfd/h30hz90.csv --condition load --out b60.json\n  \
+gearcm baseline bench-*.parquet --manifest loads.csv --condition load --out b.json\n\n\
 Data-driven: the feature tables (from `gearcm features`) of healthy logs only. Model-based \
 (--model): gearcm simulates the scenario's as-designed pair (with its intended modifications) \
 --runs times with new noise seeds and the operating point drawn within --speed-spread-pct and \
@@ -68,9 +70,23 @@ pub struct Args {
     /// Model-based: loads drawn within +- this percentage of the scenario's.
     #[arg(long, default_value_t = 15.0)]
     pub load_spread_pct: f64,
+    /// Operating variables the statistics follow: `load` models each feature of a channel as a
+    /// function of the windows' load (piecewise-linear through the healthy loads, with the
+    /// scatter within and between them); `none` pools all loads of a bin.
+    #[arg(long, value_enum, default_value_t = Condition::None)]
+    pub condition: Condition,
     /// The operating point of each feature table (the load of its windows).
     #[command(flatten)]
     pub operating: OperatingArgs,
+}
+
+/// `--condition` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Condition {
+    /// Pool every load of a bin.
+    None,
+    /// Follow the load.
+    Load,
 }
 
 /// Runs `gearcm baseline`.
@@ -79,6 +95,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         speed_bin_rel_width: args.speed_bin_pct / 100.0,
         load_bin_width_nm: args.load_bin_nm,
         min_windows: args.min_windows,
+        condition_on_load: args.condition == Condition::Load,
     };
     let mut warnings = Warnings::default();
     let (baseline, rows) = if args.model {

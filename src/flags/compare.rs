@@ -15,7 +15,7 @@
 
 use crate::baseline::{
     Baseline, FeatureSet, OperatingBin, RobustStats, ShaftVariances, apply_star_metrics,
-    describe_speed,
+    describe_speed, stats_for,
 };
 
 use crate::features::{WindowFeatureNames, WindowFeatures};
@@ -105,6 +105,11 @@ pub struct WindowVerdict {
     pub shaft_hz: Option<f64>,
     /// Index of the baseline bin used (None: no matching bin).
     pub bin: Option<usize>,
+    /// Load of the window's operating point (in the unit of its feature table).
+    pub load: Option<f64>,
+    /// Why the window lies outside the operating range of a baseline that follows the load
+    /// (None: inside, or the baseline does not follow the load).
+    pub outside: Option<String>,
     /// Deviation of each monitored feature (in the order of [`CompareOptions::monitored`]).
     pub deviations: Vec<Deviation>,
     /// `max |z|` (NaN: nothing judged).
@@ -128,6 +133,8 @@ pub struct ChannelVerdict {
     pub unit: String,
     /// Whether the channel could be judged.
     pub analysed: bool,
+    /// Windows outside the operating range of a baseline that follows the load.
+    pub outside_range: usize,
     /// Why not, or a caveat on the judgement.
     pub notes: Vec<String>,
     /// Windows in time order.
@@ -213,12 +220,19 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
             let bin = bins[i];
             let mut deviations = Vec::new();
             let mut score = f64::NAN;
-            if let Some(b) = bin {
+            let outside = bin.and_then(|b| {
+                let m = baseline.bins[b].load_model.as_ref()?;
+                m.check(r.load, &r.load_unit).err().map(|w| m.describe(&w))
+            });
+            if let Some(b) = bin
+                && outside.is_none()
+            {
                 let stats = &baseline.bins[b];
                 for (name, col) in options.monitored.iter().zip(&columns) {
-                    let Some(s) = stats.features.get(name) else {
+                    let Some(s) = stats_for(stats, name, r.load) else {
                         continue;
                     };
+                    let s = &s;
                     let value = col.map(|c| r.values[c]).filter(|v| v.is_finite());
                     let z = value.map(|v| options.thresholds.deviation(v, s));
                     if let Some(z) = z
@@ -241,6 +255,8 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
                 window_start_s: r.window_start_s,
                 shaft_hz: r.shaft_hz,
                 bin,
+                load: r.load,
+                outside,
                 deviations,
                 score,
                 level: options.thresholds.level(score),
@@ -318,6 +334,7 @@ fn judge_channel(
     let mut notes = Vec::new();
     let judged = windows.iter().filter(|w| !w.score.is_nan()).count();
     let no_bin = windows.iter().filter(|w| w.bin.is_none()).count();
+    let outside_range = windows.iter().filter(|w| w.outside.is_some()).count();
     let mut persistence = options.persistence;
     if judged > 0 && judged < persistence.k {
         notes.push(format!(
@@ -349,6 +366,12 @@ fn judge_channel(
             } else {
                 known.join(", ")
             }
+        ));
+    }
+    if let Some(why) = windows.iter().find_map(|w| w.outside.as_ref()) {
+        notes.push(format!(
+            "{outside_range} of {} windows outside the baseline's operating range ({why})",
+            windows.len()
         ));
     }
     let scores: Vec<f64> = windows.iter().map(|w| w.score).collect();
@@ -392,7 +415,7 @@ fn judge_channel(
             notes.push("no feature window".to_string());
         } else if no_bin == windows.len() {
             notes.push("no window matches an operating bin of the baseline".to_string());
-        } else {
+        } else if outside_range == 0 {
             notes.push("no monitored feature could be computed in any window".to_string());
         }
         Level::Alert
@@ -402,6 +425,7 @@ fn judge_channel(
         channel,
         unit,
         analysed,
+        outside_range,
         notes,
         windows,
         status,

@@ -69,6 +69,8 @@ pub enum Finding {
     Unclassified,
     /// The log could not be judged.
     Unanalysed,
+    /// The log's operating point lies outside the range the baseline covers.
+    OutsideBaselineRange,
 }
 
 impl Finding {
@@ -83,6 +85,7 @@ impl Finding {
             Finding::ModificationDeviation => "modification_deviation",
             Finding::Unclassified => "unclassified_deviation",
             Finding::Unanalysed => "unanalysed",
+            Finding::OutsideBaselineRange => "outside_baseline_range",
         }
     }
 }
@@ -108,6 +111,20 @@ impl Diagnosis {
             gear: None,
             text: format!(
                 "Not analysed: {reason}. The log is flagged (alert) because it could not be judged."
+            ),
+            evidence: vec![reason.to_string()],
+        }
+    }
+}
+
+impl Diagnosis {
+    /// The diagnosis of a log or channel whose operating point the baseline does not cover.
+    pub fn outside_range(reason: &str) -> Self {
+        Diagnosis {
+            finding: Finding::OutsideBaselineRange,
+            gear: None,
+            text: format!(
+                "Outside the baseline's operating range: {reason}. The log is flagged (alert) because it could not be judged: build the baseline from healthy logs that cover this operating point."
             ),
             evidence: vec![reason.to_string()],
         }
@@ -203,7 +220,12 @@ pub fn diagnose_channel(
     let danger = options.thresholds.danger;
     let kind = baseline.kind.name();
     if !c.analysed {
-        return Diagnosis::unanalysed(&format!("channel `{}`: {}", c.channel, c.notes.join("; ")));
+        let reason = format!("channel `{}`: {}", c.channel, c.notes.join("; "));
+        return if c.outside_range > 0 {
+            Diagnosis::outside_range(&reason)
+        } else {
+            Diagnosis::unanalysed(&reason)
+        };
     }
     let t = &c.typical;
     let mut ranked: Vec<&Deviation> = t.iter().filter(|d| d.z.is_some()).collect();
@@ -375,7 +397,16 @@ pub fn diagnose_log(log: &LogVerdict) -> Diagnosis {
         } else {
             reasons.join("; ")
         };
-        return Diagnosis::unanalysed(&reason);
+        let outside = !log.channels.is_empty()
+            && log
+                .channels
+                .iter()
+                .all(|c| c.diagnosis.finding == Finding::OutsideBaselineRange);
+        return if outside {
+            Diagnosis::outside_range(&reason)
+        } else {
+            Diagnosis::unanalysed(&reason)
+        };
     };
     let mut d = worst.diagnosis.clone();
     let flagged: Vec<&&ChannelVerdict> = analysed

@@ -22,8 +22,7 @@ pub use diagnosis::{Diagnosis, Finding};
 
 use crate::baseline::RobustStats;
 
-/// `Phi^-1(0.95)`: the 95 % quantile of a standard Gaussian, 1.645 standard deviations.
-pub const Z95: f64 = 1.644_853_626_951_472_2;
+pub use crate::baseline::Z95;
 
 /// Flag level, ordered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]

@@ -6,6 +6,7 @@ mod cli_layout;
 mod closed_pipe;
 mod compare;
 mod compare_cli;
+mod conditioned;
 mod dashboards;
 mod dynamics;
 mod dynamics_study;
