@@ -8,15 +8,14 @@ use anyhow::bail;
 use serde_json::json;
 
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions, DEFAULT_MIN_WINDOWS, FeatureSet};
-use crate::features::FEATURE_SCHEMA_VERSION;
 use crate::io::baseline_file::write_baseline;
-use crate::io::feature_table::read_feature_table;
 use crate::io::scenario::load_scenario;
 use crate::pipeline::Warnings;
 use crate::pipeline::baseline::{ModelRuns, model_baseline};
+use crate::pipeline::compare::read_table;
 use crate::pipeline::windows::MAX_WINDOW_S;
 
-use super::common::{identity, progress_bar, refuse_out_among};
+use super::common::{OperatingArgs, identity, operating, progress_bar, refuse_out_among};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm baseline`.
@@ -24,7 +23,9 @@ use super::{CliResult, print_json, say_warnings};
 #[command(
     after_help = "Examples:\n  gearcm baseline healthy.parquet --out baseline.json\n  \
 gearcm baseline fleet/*.parquet --gear datasets/gears/spur-22-133.toml --speed-bin-pct 5 --out b.json --json\n  \
-gearcm baseline --model --scenario datasets/scenarios/seed000-healthy.toml --out model-baseline.json\n\n\
+gearcm baseline --model --scenario datasets/scenarios/seed000-healthy.toml --out model-baseline.json\n  \
+gearcm baseline gfd/h30hz0.csv gfd/h30hz30.csv gfd/h30hz90.csv --condition load --out b60.json\n  \
+gearcm baseline bench-*.parquet --manifest loads.csv --condition load --out b.json\n\n\
 Data-driven: the feature tables (from `gearcm features`) of healthy logs only. Model-based \
 (--model): gearcm simulates the scenario's as-designed pair (with its intended modifications) \
 --runs times with new noise seeds and the operating point drawn within --speed-spread-pct and \
@@ -70,6 +71,23 @@ pub struct Args {
     /// Model-based: loads drawn within +- this percentage of the scenario's.
     #[arg(long, default_value_t = 15.0)]
     pub load_spread_pct: f64,
+    /// Operating variables the statistics follow: `load` models each feature of a channel as a
+    /// function of the windows' load (piecewise-linear through the healthy loads, with the
+    /// scatter within and between them); `none` pools all loads of a bin.
+    #[arg(long, value_enum, default_value_t = Condition::None)]
+    pub condition: Condition,
+    /// The operating point of each feature table (the load of its windows).
+    #[command(flatten)]
+    pub operating: OperatingArgs,
+}
+
+/// `--condition` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Condition {
+    /// Pool every load of a bin.
+    None,
+    /// Follow the load.
+    Load,
 }
 
 /// Runs `gearcm baseline`.
@@ -77,11 +95,13 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let mut inputs = args.tables.clone();
     inputs.extend(args.gear.clone());
     inputs.extend(args.scenario.clone());
+    inputs.extend(args.operating.manifest.clone());
     refuse_out_among(&args.out, &inputs)?;
     let options = BaselineOptions {
         speed_bin_rel_width: args.speed_bin_pct / 100.0,
         load_bin_width_nm: args.load_bin_nm,
         min_windows: args.min_windows,
+        condition_on_load: args.condition == Condition::Load,
     };
     let mut warnings = Warnings::default();
     let (baseline, rows) = if args.model {
@@ -133,9 +153,10 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 "no feature table given: `gearcm baseline TABLE.parquet... --out B.json` (or --model --scenario S.toml)"
             );
         }
+        let points = operating(&args.operating, &args.tables)?;
         let mut set = FeatureSet::default();
         for t in &args.tables {
-            set.merge(read_feature_table(t, FEATURE_SCHEMA_VERSION)?);
+            set.merge(read_table(t, &points)?);
         }
         let gear = match &args.gear {
             Some(g) => Some(identity(g)?),

@@ -13,7 +13,7 @@ use crate::pipeline::flag_table::flag_table;
 use crate::pipeline::report::write_analysis_logs;
 
 use super::common::{
-    InputArgs, check_gear, progress_bar, refuse_out_among, settings, verdict_json,
+    InputArgs, check_gear, operating, progress_bar, refuse_out_among, settings, verdict_json,
 };
 use super::{CliResult, print_json};
 
@@ -111,6 +111,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     let mut inputs = args.inputs.clone();
     inputs.push(args.baseline.clone());
     inputs.extend(args.input.gear.clone());
+    inputs.extend(args.input.operating.manifest.clone());
     refuse_out_among(&args.out, &inputs)?;
     if let Some(d) = &args.mcap_dir {
         refuse_out_among(d, &inputs)?;
@@ -126,7 +127,15 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         "{bar:30} {pos}/{len} files {msg}",
         json_out,
     );
-    let compared = compare_inputs(&args.inputs, &settings, &baseline, options, &|| bar.inc(1));
+    let points = operating(&args.input.operating, &args.inputs)?;
+    let compared = compare_inputs(
+        &args.inputs,
+        &settings,
+        &points,
+        &baseline,
+        options,
+        &|| bar.inc(1),
+    );
     bar.finish_and_clear();
     for note in &compared.notes {
         errln!("warning: {note}");
