@@ -14,29 +14,18 @@ use std::time::{Duration, Instant};
 use gearcm::io::mcap::{LogMetadata, LogWriter, LogWriterOptions, vibration_topic};
 use gearcm::pipeline::windows::{MAX_SAMPLE_RATE_HZ, MAX_WINDOW_SAMPLES};
 
-use super::support::json;
-
-fn gearcm() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearcm"))
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use super::support::{fresh_dir, gearcm, json, root, run_in_root, stderr_of};
 
 fn tmp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gearcm-bounds-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    fresh_dir("bounds", test)
 }
 
 fn run(args: &[&std::ffi::OsStr]) -> Output {
-    gearcm().current_dir(root()).args(args).output().unwrap()
+    run_in_root(args)
 }
 
 fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    stderr_of(out)
 }
 
 /// A log of one `/vibration/housing` channel claiming `fs_hz`, holding `samples` samples of a

@@ -11,29 +11,18 @@ use std::time::{Duration, Instant};
 
 use gearcm::io::sweep::MAX_SWEEP_POINTS;
 
-use super::support::{files_under, json};
-
-fn gearcm() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearcm"))
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use super::support::{files_under, fresh_dir, gearcm, json, root, run_in_root, stderr_of};
 
 fn tmp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gearcm-no-loss-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    fresh_dir("no-loss", test)
 }
 
 fn run(args: &[&std::ffi::OsStr]) -> Output {
-    gearcm().current_dir(root()).args(args).output().unwrap()
+    run_in_root(args)
 }
 
 fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    stderr_of(out)
 }
 
 /// A CSV log of one channel: 4096 samples of a tone at 256 Hz sampled at 4096 Hz.

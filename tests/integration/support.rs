@@ -81,3 +81,31 @@ pub fn files_under(dir: &std::path::Path) -> Vec<String> {
     out.sort();
     out
 }
+
+/// The gearcm binary under test.
+pub fn gearcm() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gearcm"))
+}
+
+/// The checkout (the working directory of [`run_in_root`]).
+pub fn root() -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// An empty folder of the temporary directory for one test of `module`.
+pub fn fresh_dir(module: &str, test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("gearcm-{module}-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// gearcm run with `args` in the checkout, to its end.
+pub fn run_in_root(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    gearcm().current_dir(root()).args(args).output().unwrap()
+}
+
+/// A command's stderr as text.
+pub fn stderr_of(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
