@@ -7,13 +7,17 @@
 //!   ([`apply_star_metrics`]);
 //! - `conditioned`: the healthy centre and spread of each feature as functions of the load
 //!   ([`LoadModel`], built with `--condition load`);
+//! - `calibration`: alert levels from the leave-one-file-out scores of the healthy files
+//!   ([`Calibration`], [`alert_level`]);
 //! - this module: [`Baseline::build`], the operating bins and their look-up.
 
+mod calibration;
 mod conditioned;
 mod set;
 mod star;
 mod stats;
 
+pub use calibration::{Calibration, ChannelLevels, FileScore, alert_level};
 pub use conditioned::{LoadCurve, LoadModel, LoadNodes, NODE_MIN_WINDOWS, OutsideRange};
 pub use set::{FeatureRecord, FeatureSet};
 pub use star::{ShaftVariances, apply_star_metrics};
@@ -156,6 +160,10 @@ pub struct Baseline {
     /// load`; the range is each bin's `load_model`); absent: none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub conditioned_on: Vec<String>,
+    /// Alert levels calibrated on the healthy files (`--false-alarm-rate`); absent: the
+    /// fixed levels of `compare` apply.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<Calibration>,
 }
 
 /// Why a baseline cannot be built or used.
@@ -356,6 +364,7 @@ impl Baseline {
             } else {
                 Vec::new()
             },
+            calibration: None,
         })
     }
 

@@ -8,10 +8,12 @@ use anyhow::bail;
 use serde_json::json;
 
 use crate::baseline::{Baseline, BaselineKind, BaselineOptions, DEFAULT_MIN_WINDOWS, FeatureSet};
+use crate::flags::CompareOptions;
 use crate::io::baseline_file::write_baseline;
 use crate::io::scenario::load_scenario;
 use crate::pipeline::Warnings;
 use crate::pipeline::baseline::{ModelRuns, model_baseline};
+use crate::pipeline::calibrate::calibrate;
 use crate::pipeline::compare::read_table;
 
 use super::common::{OperatingArgs, identity, operating, progress_bar};
@@ -24,7 +26,8 @@ use super::{CliResult, print_json, say_warnings};
 gearcm baseline fleet/*.parquet --gear datasets/gears/spur-22-133.toml --speed-bin-pct 5 --out b.json --json\n  \
 gearcm baseline --model --scenario datasets/scenarios/seed000-healthy.toml --out model-baseline.json\n  \
 gearcm baseline gfd/h30hz0.csv gfd/h30hz30.csv gfd/h30hz90.csv --condition load --out b60.json\n  \
-gearcm baseline bench-*.parquet --manifest loads.csv --condition load --out b.json\n\n\
+gearcm baseline bench-*.parquet --manifest loads.csv --condition load --out b.json\n  \
+gearcm baseline fleet/*.parquet --false-alarm-rate 0.05 --out b.json\n\n\
 Data-driven: the feature tables (from `gearcm features`) of healthy logs only. Model-based \
 (--model): gearcm simulates the scenario's as-designed pair (with its intended modifications) \
 --runs times with new noise seeds and the operating point drawn within --speed-spread-pct and \
@@ -75,6 +78,11 @@ pub struct Args {
     /// scatter within and between them); `none` pools all loads of a bin.
     #[arg(long, value_enum, default_value_t = Condition::None)]
     pub condition: Condition,
+    /// Calibrate each channel's alert level on the healthy tables: each file is judged against
+    /// a baseline of the others, and the level is set so that at most this fraction of them
+    /// reach it (danger at twice it). `compare` uses it unless --alert-z/--danger-z are given.
+    #[arg(long)]
+    pub false_alarm_rate: Option<f64>,
     /// The operating point of each feature table (the load of its windows).
     #[command(flatten)]
     pub operating: OperatingArgs,
@@ -106,6 +114,11 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             );
         }
         let scenario = args.scenario.as_deref().expect("clap requires --scenario");
+        if args.false_alarm_rate.is_some() {
+            bail!(
+                "--false-alarm-rate calibrates on healthy feature tables (each judged against the others): not with --model"
+            );
+        }
         if args.runs == 0 {
             bail!("--runs 0: a model-based baseline needs at least one simulated run");
         }
@@ -162,7 +175,10 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             .map(|p| p.display().to_string())
             .collect();
         let rows = set.records.len();
-        let b = Baseline::build(&set, BaselineKind::DataDriven, options, gear, sources)?;
+        let mut b = Baseline::build(&set, BaselineKind::DataDriven, options, gear, sources)?;
+        if let Some(rate) = args.false_alarm_rate {
+            b.calibration = Some(calibrate(&set, options, rate, &CompareOptions::default())?);
+        }
         (b, rows)
     };
     let written = write_baseline(&baseline, &args.out)?;
@@ -178,6 +194,13 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             "bins": baseline.bins.len(),
             "kind": baseline.kind.name(),
             "schema_version": baseline.schema_version,
+            "calibration": baseline.calibration.as_ref().map(|c| c.channels.iter().map(|l| json!({
+                "channel": l.channel,
+                "alert": l.alert,
+                "danger": l.danger,
+                "healthy_files": l.scores.len(),
+                "healthy_alerts": l.healthy_alerts,
+            })).collect::<Vec<_>>()),
             "warnings": said,
             "out": written.display().to_string(),
         }));

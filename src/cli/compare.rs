@@ -39,12 +39,13 @@ pub struct Args {
     /// Exit with code 1 when a log's status reaches this level.
     #[arg(long, value_enum)]
     pub fail_on: Option<FailOn>,
-    /// |z| of an alert.
-    #[arg(long, default_value_t = Thresholds::default().alert)]
-    pub alert_z: f64,
-    /// |z| of a danger.
-    #[arg(long, default_value_t = Thresholds::default().danger)]
-    pub danger_z: f64,
+    /// |z| of an alert [default: the baseline's calibrated level of each channel, else 4].
+    /// Given, it replaces the calibrated levels.
+    #[arg(long)]
+    pub alert_z: Option<f64>,
+    /// |z| of a danger [default: the calibrated level, else 8].
+    #[arg(long)]
+    pub danger_z: Option<f64>,
     /// Persistence: windows of the last --persist-n that must reach a level.
     #[arg(long, default_value_t = Persistence::default().k)]
     pub persist_k: usize,
@@ -71,13 +72,14 @@ pub enum FailOn {
 /// Options from the arguments, checked.
 fn options(args: &Args) -> CliResult<CompareOptions> {
     let mut o = CompareOptions::default();
-    if !(args.alert_z.is_finite() && args.alert_z > 0.0 && args.danger_z > args.alert_z) {
+    let alert_z = args.alert_z.unwrap_or(Thresholds::default().alert);
+    let danger_z = args.danger_z.unwrap_or(Thresholds::default().danger);
+    if !(alert_z.is_finite() && alert_z > 0.0 && danger_z > alert_z) {
         bail!(
-            "--alert-z {} --danger-z {}: thresholds must be positive with danger above alert",
-            args.alert_z,
-            args.danger_z
+            "--alert-z {alert_z} --danger-z {danger_z}: thresholds must be positive with danger above alert"
         );
     }
+    o.use_calibration = args.alert_z.is_none() && args.danger_z.is_none();
     if args.persist_k == 0 || args.persist_n < args.persist_k {
         bail!(
             "--persist-k {} --persist-n {}: need 1 <= k <= n",
@@ -85,8 +87,8 @@ fn options(args: &Args) -> CliResult<CompareOptions> {
             args.persist_n
         );
     }
-    o.thresholds.alert = args.alert_z;
-    o.thresholds.danger = args.danger_z;
+    o.thresholds.alert = alert_z;
+    o.thresholds.danger = danger_z;
     o.persistence = Persistence {
         k: args.persist_k,
         n: args.persist_n,

@@ -69,6 +69,10 @@ pub struct CompareOptions {
     pub persistence: Persistence,
     /// Features judged.
     pub monitored: Vec<String>,
+    /// Use the alert and danger levels the baseline calibrated for each channel
+    /// ([`crate::baseline::Calibration`]) instead of `thresholds.alert` and `danger`, where it
+    /// has them.
+    pub use_calibration: bool,
 }
 
 impl Default for CompareOptions {
@@ -77,6 +81,7 @@ impl Default for CompareOptions {
             thresholds: Thresholds::default(),
             persistence: Persistence::default(),
             monitored: MONITORED.iter().map(|s| s.to_string()).collect(),
+            use_calibration: true,
         }
     }
 }
@@ -214,6 +219,8 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
     let mut logs: Vec<LogVerdict> = Vec::new();
     for run in set.runs() {
         let first = &set.records[run[0]];
+        let own = channel_options(baseline, &first.channel, options);
+        let options = &own;
         let mut windows = Vec::with_capacity(run.len());
         for &i in &run {
             let r = &set.records[i];
@@ -298,6 +305,26 @@ pub fn compare(set: &FeatureSet, baseline: &Baseline, options: &CompareOptions) 
         finish_log(log);
     }
     logs
+}
+
+/// The options a channel is judged with: the baseline's calibrated levels for it when it has
+/// them and `options.use_calibration`, else `options` as they are.
+pub fn channel_options(
+    baseline: &Baseline,
+    channel: &str,
+    options: &CompareOptions,
+) -> CompareOptions {
+    let mut own = options.clone();
+    if options.use_calibration
+        && let Some(levels) = baseline
+            .calibration
+            .as_ref()
+            .and_then(|c| c.levels(channel))
+    {
+        own.thresholds.alert = levels.alert;
+        own.thresholds.danger = levels.danger;
+    }
+    own
 }
 
 /// A log whose file could not be read or gave no window: unanalysed, status `alert`.

@@ -18,6 +18,7 @@
 //! baseline -> verdicts).
 
 pub mod baseline;
+pub mod calibrate;
 pub mod compare;
 pub mod detection;
 pub mod extract;

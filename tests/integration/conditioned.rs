@@ -1,9 +1,11 @@
-//! Baselines that follow the load (`BaselineOptions::condition_on_load`), on hand-built
-//! feature sets with closed-form answers: a feature exactly linear in load with Gaussian
-//! scatter, windows outside the covered range, and a single operating point.
+//! Baselines that follow the load (`BaselineOptions::condition_on_load`) and calibrated alert
+//! levels, on hand-built feature sets with closed-form answers: a feature exactly linear in
+//! load with Gaussian scatter, windows outside the covered range, a single operating point,
+//! and the order statistic of the leave-one-file-out scores.
 
 use gearcm::baseline::{Baseline, BaselineKind, BaselineOptions, FeatureRecord, FeatureSet};
 use gearcm::flags::{CompareOptions, Finding, Level, compare};
+use gearcm::pipeline::calibrate::calibrate;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -193,4 +195,118 @@ fn a_single_operating_point_gives_the_verdicts_of_the_pooled_baseline() {
         compare(&test, &c, &options()),
         compare(&test, &p, &options())
     );
+}
+
+/// `files` healthy files of `per_file` windows at 50 %, each with its own offset (a
+/// between-file effect) so the leave-one-out scores are distinct.
+fn fleet(files: usize, per_file: usize, seed: u64) -> FeatureSet {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let noise = Normal::new(0.0, SIGMA).unwrap();
+    let mut set = FeatureSet {
+        names: vec!["rms".into()],
+        records: Vec::new(),
+    };
+    for f in 0..files {
+        let offset = 0.5 * noise.sample(&mut rng);
+        for i in 0..per_file {
+            let x = A + offset + noise.sample(&mut rng);
+            set.records
+                .push(record(&format!("h{f:02}"), i as f64, 50.0, x));
+        }
+    }
+    set
+}
+
+#[test]
+fn the_calibrated_alert_level_is_the_order_statistic_of_the_leave_one_out_scores() {
+    let set = fleet(20, 12, 6);
+    let cal = calibrate(&set, BaselineOptions::default(), 0.1, &options()).unwrap();
+    let levels = cal.levels("a1").unwrap();
+    assert_eq!(levels.scores.len(), 20);
+    let mut scores: Vec<f64> = levels.scores.iter().map(|s| s.score.unwrap()).collect();
+    // One of them recomputed by hand: file h07 against a baseline of the 19 others.
+    let rest = FeatureSet {
+        names: set.names.clone(),
+        records: set
+            .records
+            .iter()
+            .filter(|r| r.file != "h07")
+            .cloned()
+            .collect(),
+    };
+    let held = FeatureSet {
+        names: set.names.clone(),
+        records: set
+            .records
+            .iter()
+            .filter(|r| r.file == "h07")
+            .cloned()
+            .collect(),
+    };
+    let b = Baseline::build(
+        &rest,
+        BaselineKind::DataDriven,
+        BaselineOptions::default(),
+        None,
+        vec![],
+    )
+    .unwrap();
+    let by_hand = compare(&held, &b, &options())[0].channels[0].score;
+    let recorded = levels
+        .scores
+        .iter()
+        .find(|s| s.file == "h07")
+        .unwrap()
+        .score;
+    assert_eq!(recorded, Some(by_hand));
+    // N = 20, R = 0.1: floor(R N) = 2 files may alarm, so the level is just above the third
+    // largest score, and exactly the two largest reach it.
+    scores.sort_by(|a, b| b.total_cmp(a));
+    assert!(scores[2] < scores[1], "distinct scores");
+    assert_eq!(levels.alert, scores[2].next_up());
+    assert_eq!(levels.danger, 2.0 * levels.alert);
+    assert_eq!(levels.healthy_alerts, 2);
+    // R = 0: no healthy file reaches the level.
+    let none = calibrate(&set, BaselineOptions::default(), 0.0, &options()).unwrap();
+    assert_eq!(none.levels("a1").unwrap().alert, scores[0].next_up());
+    assert_eq!(none.levels("a1").unwrap().healthy_alerts, 0);
+    assert!(
+        calibrate(
+            &fleet(1, 12, 6),
+            BaselineOptions::default(),
+            0.1,
+            &options()
+        )
+        .is_err()
+    );
+}
+
+#[test]
+fn compare_uses_the_calibrated_levels_unless_told_not_to() {
+    let set = fleet(6, 12, 7);
+    let mut b = Baseline::build(
+        &set,
+        BaselineKind::DataDriven,
+        BaselineOptions::default(),
+        None,
+        vec![],
+    )
+    .unwrap();
+    let mut test = fleet(1, 10, 8);
+    for r in &mut test.records {
+        r.values[0] += 20.0 * SIGMA;
+    }
+    let fixed = compare(&test, &b, &options())[0].clone();
+    assert!(fixed.status >= Level::Alert, "score {}", fixed.score);
+    // A calibrated alert level above the score: ok; twice it is the danger level.
+    let mut cal = calibrate(&set, BaselineOptions::default(), 0.1, &options()).unwrap();
+    cal.channels[0].alert = fixed.score + 1.0;
+    cal.channels[0].danger = 2.0 * (fixed.score + 1.0);
+    b.calibration = Some(cal);
+    assert_eq!(compare(&test, &b, &options())[0].status, Level::Ok);
+    let told = CompareOptions {
+        use_calibration: false,
+        ..options()
+    };
+    assert_eq!(compare(&test, &b, &told)[0].status, fixed.status);
 }
