@@ -15,6 +15,7 @@ mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod gfd_load;
 mod identity;
 mod in_memory;
 mod installed;
