@@ -4,11 +4,14 @@
 pub mod atomic;
 pub mod baseline_file;
 pub mod bundled;
+pub mod cleanup;
 pub mod config;
 pub mod csv_log;
 pub mod fault;
 pub mod feature_table;
+pub mod manifest;
 pub mod mcap;
+pub mod regular;
 pub mod scenario;
 pub mod source;
 pub mod sweep;

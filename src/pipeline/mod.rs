@@ -18,6 +18,7 @@
 //! baseline -> verdicts).
 
 pub mod baseline;
+pub mod calibrate;
 pub mod compare;
 pub mod detection;
 pub mod extract;
@@ -25,6 +26,7 @@ pub mod flag_table;
 pub mod generate;
 pub mod labels;
 mod log_thread;
+pub mod output_lock;
 pub mod recording;
 pub mod report;
 pub mod simulate;

@@ -5,12 +5,45 @@
 //! A window left shorter at the end of a channel, or before a gap in its sample indices, is
 //! dropped and counted; samples that overlap ones already seen are skipped.
 
-use crate::features::{Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState};
+use crate::features::{
+    Extractor, ExtractorConfig, FeatureError, FeatureRow, Kinematics, RunState, TORQUE_LOAD_UNIT,
+};
 
 use super::extract::{ChannelPlot, ExtractError};
 
 /// Fewest samples a window may hold: below this the Welch spectrum has too few bins to be of use.
 pub const MIN_WINDOW_SAMPLES: usize = 64;
+
+/// Most samples a window may hold: 2^22 (4,194,304, 84 s at 50 kHz). The extractor keeps a few
+/// buffers of this length per channel (window, FFT, spectrum), some 100 MB at the bound; a
+/// longer window is refused before anything is allocated.
+pub const MAX_WINDOW_SAMPLES: usize = 1 << 22;
+
+/// Highest sample rate a channel may have (Hz): 10 MHz, above any accelerometer or acoustic
+/// emission front end of a gearbox. A rate above it (or not finite, or not positive) is refused.
+pub const MAX_SAMPLE_RATE_HZ: f64 = 1e7;
+
+/// Longest window `--window-s` may ask for (s): one hour.
+pub const MAX_WINDOW_S: f64 = 3600.0;
+
+/// Highest constant pinion shaft speed `--shaft-hz` may give (Hz): 2 kHz, 120,000 rpm.
+pub const MAX_SHAFT_HZ: f64 = 2000.0;
+
+/// Checks a sample rate (Hz): finite, positive and at most [`MAX_SAMPLE_RATE_HZ`].
+pub fn plausible_sample_rate(sample_rate_hz: f64) -> bool {
+    sample_rate_hz.is_finite() && sample_rate_hz > 0.0 && sample_rate_hz <= MAX_SAMPLE_RATE_HZ
+}
+
+/// Samples in a window of `window_s` at `sample_rate_hz`, if within
+/// `MIN_WINDOW_SAMPLES..=MAX_WINDOW_SAMPLES`; else the rounded count as `f64` (`Err`).
+pub fn window_samples(window_s: f64, sample_rate_hz: f64) -> Result<usize, f64> {
+    let n = (window_s * sample_rate_hz).round();
+    if n >= MIN_WINDOW_SAMPLES as f64 && n <= MAX_WINDOW_SAMPLES as f64 {
+        Ok(n as usize)
+    } else {
+        Err(n)
+    }
+}
 
 /// The windows of one channel being cut and extracted.
 pub struct ChannelWindows {
@@ -55,16 +88,33 @@ impl ChannelWindows {
         sample_rate_hz: f64,
         window_s: f64,
     ) -> Result<Self, ExtractError> {
-        let window_len = (window_s * sample_rate_hz).round() as usize;
-        if window_len < MIN_WINDOW_SAMPLES {
-            return Err(ExtractError::WindowTooShort {
+        if !plausible_sample_rate(sample_rate_hz) {
+            return Err(ExtractError::SampleRate {
                 file: file.to_string(),
                 channel: channel.to_string(),
-                window_s,
                 sample_rate_hz,
-                samples: window_len,
             });
         }
+        let window_len = window_samples(window_s, sample_rate_hz).map_err(|samples| {
+            let (file, channel) = (file.to_string(), channel.to_string());
+            if samples < MIN_WINDOW_SAMPLES as f64 {
+                ExtractError::WindowTooShort {
+                    file,
+                    channel,
+                    window_s,
+                    sample_rate_hz,
+                    samples: samples as usize,
+                }
+            } else {
+                ExtractError::WindowTooLong {
+                    file,
+                    channel,
+                    window_s,
+                    sample_rate_hz,
+                    samples,
+                }
+            }
+        })?;
         let extractor = Extractor::new(
             sample_rate_hz,
             window_len,
@@ -149,6 +199,17 @@ impl ChannelWindows {
                         .start_time_ns
                         .map(|t0| (t0 / 1000) as i64 + (window_start_s * 1e6).round() as i64),
                     load_nm: self.load_nm,
+                    load: self.load_nm,
+                    load_unit: if self.load_nm.is_some() {
+                        TORQUE_LOAD_UNIT.to_string()
+                    } else {
+                        String::new()
+                    },
+                    speed_rpm: features
+                        .shaft_frequency_hz
+                        .filter(|f| f.is_finite())
+                        .map(|f| f * 60.0),
+                    asset_id: String::new(),
                     label: self.label.clone(),
                     features,
                 });

@@ -1,11 +1,13 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
 
 mod baseline_flags;
+mod bounds;
 mod cli;
 mod cli_layout;
 mod closed_pipe;
 mod compare;
 mod compare_cli;
+mod conditioned;
 mod dashboards;
 mod dynamics;
 mod dynamics_study;
@@ -14,10 +16,13 @@ mod features;
 mod features_cli;
 mod features_crack;
 mod geometry;
+mod gfd_load;
 mod identity;
 mod in_memory;
 mod installed;
 mod mcap_io;
+mod no_loss;
+mod operating;
 mod report;
 mod report_browser;
 mod signal;
