@@ -20,7 +20,7 @@ use crate::io::mcap::{LogReader, McapError, TOPIC_TACHO, VIBRATION_TOPIC_PREFIX}
 
 use super::source::LogSource;
 use super::tacho::pulse_times;
-use super::windows::ChannelWindows;
+use super::windows::{ChannelWindows, plausible_sample_rate};
 use super::{Progress, one_line};
 
 /// Rows of a CSV log read at a time.
@@ -539,6 +539,14 @@ pub fn extract_log<S: LogSource>(
             None
         }
         (None, Some(t)) => {
+            let sample_rate_hz = log.channels()[t].sample_rate_hz;
+            if !plausible_sample_rate(sample_rate_hz) {
+                return Err(ExtractError::SampleRate {
+                    file,
+                    channel: TOPIC_TACHO.to_string(),
+                    sample_rate_hz,
+                });
+            }
             let p = pulse_times(log, t).map_err(|source| ExtractError::Tacho {
                 file: file.clone(),
                 source: Box::new(source),

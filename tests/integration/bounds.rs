@@ -43,6 +43,41 @@ fn write_log(path: &Path, fs_hz: f64, samples: usize) {
     w.finish().unwrap();
 }
 
+#[test]
+fn a_tacho_channel_claiming_an_absurd_rate_is_a_failed_entry() {
+    // The shaft speed of a log comes from its /tacho pulse times, which its rate scales: a
+    // /tacho claiming 1e300 Hz is refused by the same bound as a vibration channel.
+    let dir = tmp_dir("tacho");
+    let log = dir.join("tacho-1e300.mcap");
+    let meta = LogMetadata::new("healthy", 1, "");
+    let mut w = LogWriter::create(&log, &meta, LogWriterOptions::default()).unwrap();
+    let vib = w
+        .add_channel(&vibration_topic("housing"), "m/s^2", 50_000.0)
+        .unwrap();
+    let tacho = w
+        .add_channel(gearcm::io::mcap::TOPIC_TACHO, "V", 1e300)
+        .unwrap();
+    w.write_samples(vib, &vec![0.5f64; 100_000]).unwrap();
+    let pulses: Vec<f64> = (0..100_000)
+        .map(|i| if i % 100 < 5 { 5.0 } else { 0.0 })
+        .collect();
+    w.write_samples(tacho, &pulses).unwrap();
+    w.finish().unwrap();
+    let out = run(&[
+        "features".as_ref(),
+        log.as_os_str(),
+        "--out".as_ref(),
+        dir.join("f.csv").as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("/tacho") && err.contains("sample_rate_hz") && err.contains("1e300"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A good 2 s log at 50 kHz and two claiming 1e300 Hz and 1e9 Hz.
 fn logs(dir: &Path) -> [PathBuf; 3] {
     let good = dir.join("good.mcap");

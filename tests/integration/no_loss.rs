@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+use gearcm::io::mcap::{LogMetadata, LogWriter, LogWriterOptions, vibration_topic};
 use gearcm::io::sweep::MAX_SWEEP_POINTS;
 
 use super::support::{files_under, fresh_dir, gearcm, json, root, run_in_root, stderr_of};
@@ -368,5 +369,54 @@ fn sigint_and_sigterm_remove_the_temporaries_and_exit_130_and_143() {
     assert_eq!(code, Some(143));
     assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
     assert!(files_under(&out).is_empty(), "{:?}", files_under(&out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sigint_during_features_exits_130_and_writes_nothing() {
+    // `gearcm features a.mcap ... --out f.parquet` stopped with Ctrl-C while reading six
+    // 60 s logs: exit 130, no table and no temporary.
+    let dir = tmp_dir("signals-features");
+    let meta = LogMetadata::new("healthy", 1, "");
+    let mut logs = Vec::new();
+    for k in 0..6 {
+        let path = dir.join(format!("long-{k}.mcap"));
+        let mut w = LogWriter::create(&path, &meta, LogWriterOptions::default()).unwrap();
+        let ch = w
+            .add_channel(&vibration_topic("housing"), "m/s^2", 50_000.0)
+            .unwrap();
+        let x: Vec<f64> = (0..3_000_000u64)
+            .map(|i| ((i * 7919) % 1000) as f64 / 1000.0)
+            .collect();
+        w.write_samples(ch, &x).unwrap();
+        w.finish().unwrap();
+        logs.push(path);
+    }
+    let table = dir.join("f.parquet");
+    let mut child = gearcm()
+        .current_dir(root())
+        .arg("features")
+        .args(&logs)
+        .args(["--window-s", "0.05", "--out"])
+        .arg(&table)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "features of 18e6 samples ended within 300 ms: give it more to read"
+    );
+    let sent = Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", stderr(&out));
+    assert!(!table.exists());
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
     std::fs::remove_dir_all(&dir).unwrap();
 }
