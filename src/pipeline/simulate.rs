@@ -278,8 +278,11 @@ impl Simulation {
             .with("config", config.to_string())
     }
 
-    /// Runs to the end, handing each block and its tachometer pulse train to `sink`.
-    fn run<E>(
+    /// Runs to the end, handing each block and its tachometer pulse train (the `/tacho`
+    /// channel's samples) to `sink`, and returns what the run reports. An error of `sink`
+    /// stops the run. [`Simulation::write_log`] and [`Simulation::record`] are this with a
+    /// log or a recording as the sink.
+    pub fn stream<E>(
         mut self,
         mut sink: impl FnMut(&Block, &[f64]) -> Result<(), E>,
     ) -> Result<RunOutcome, E>
@@ -344,7 +347,7 @@ impl Simulation {
                     source,
                 }
             })?;
-        let run = self.run(|block, train| {
+        let run = self.stream(|block, train| {
             thread
                 .write(&[
                     &block.accel_m_per_s2,
@@ -388,7 +391,7 @@ impl Simulation {
             fs,
         );
         let tacho = recording.add_channel(log::TOPIC_TACHO, TACHO_UNIT, fs);
-        let outcome = self.run(|block, train| {
+        let outcome = self.stream(|block, train| {
             for (channel, samples) in [(accel, &block.accel_m_per_s2[..]), (tacho, train)] {
                 recording.push(channel, samples).map_err(|(index, value)| {
                     SimulateError::NonFinite {
