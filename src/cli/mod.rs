@@ -57,6 +57,11 @@ pub struct Cli {
     /// More log output on stderr (-v info, -vv debug).
     #[arg(short, long, global = true, action = clap::ArgAction::Count)]
     verbose: u8,
+    /// Worker threads for the commands that run files or points in parallel (generate,
+    /// features, baseline, compare, report); default: one per core. Outputs do not depend on
+    /// it (e.g. `gearcm --threads 1 generate --sweep S --out D`).
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -103,6 +108,14 @@ pub fn main() -> ExitCode {
         }
     };
     init_tracing(cli.verbose);
+    if let Some(threads) = cli.threads
+        && let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::from(threads))
+            .build_global()
+    {
+        errln!("error: --threads {threads}: {e}");
+        return ExitCode::from(2);
+    }
     if let Err(e) = signals::install() {
         // Without the handler an interrupt may leave temporaries; the command still runs.
         tracing::warn!("cannot handle SIGINT/SIGTERM: {e}");

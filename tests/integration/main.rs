@@ -30,6 +30,7 @@ mod simulate;
 mod stiffness;
 mod support;
 mod sweep_faults;
+mod threads;
 mod tolerance;
 mod validation_docs;
 mod warnings_once;
