@@ -7,18 +7,25 @@
 //!   ([`apply_star_metrics`]);
 //! - this module: [`Baseline::build`], the operating bins and their look-up.
 
+mod basis;
 mod set;
 mod star;
 mod stats;
+mod validate;
 
+pub use basis::{
+    ChannelBasis, FeatureBasis, RATE_REL_TOLERANCE, record_rate_hz, record_teeth,
+    record_window_samples,
+};
 pub use set::{FeatureRecord, FeatureSet};
 pub use star::{ShaftVariances, apply_star_metrics};
 pub use stats::{BaselineError, MAD_TO_SIGMA, RobustStats, quantile_sorted};
+pub use validate::Invalid;
 
 use crate::features::{ColumnRole, FeatureRow, WindowFeatures};
 
 /// Version of the baseline JSON layout; a baseline of another version is refused.
-pub const BASELINE_SCHEMA_VERSION: u64 = 1;
+pub const BASELINE_SCHEMA_VERSION: u64 = 2;
 
 /// Fewest windows behind an operating bin before its statistics are trusted (below it the
 /// bin is kept with a warning): the MAD of fewer than ten values moves by tens of percent when
@@ -55,6 +62,7 @@ impl BaselineKind {
 
 /// The gear pair a baseline belongs to.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GearIdentity {
     /// Name in the gear file.
     pub name: String,
@@ -66,6 +74,7 @@ pub struct GearIdentity {
 
 /// Statistics of one channel in one operating bin.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct OperatingBin {
     /// Channel.
     pub channel: String,
@@ -113,8 +122,10 @@ impl Default for BaselineOptions {
 }
 
 /// A baseline: per channel and operating bin, the robust statistics of every feature of
-/// healthy windows. Serialised as JSON with [`BASELINE_SCHEMA_VERSION`].
+/// healthy windows. Serialised as JSON with [`BASELINE_SCHEMA_VERSION`]; reading refuses a key
+/// it does not know (a misspelt or foreign key is an error, not ignored).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Baseline {
     /// Layout version ([`BASELINE_SCHEMA_VERSION`]).
     pub schema_version: u64,
@@ -141,6 +152,9 @@ pub struct Baseline {
     /// How a model-based baseline was simulated (free-form key/value pairs).
     #[serde(default)]
     pub model: std::collections::BTreeMap<String, String>,
+    /// What the features depend on (rate, window, tooth counts, feature set and layout):
+    /// `compare` judges only windows that match it.
+    pub basis: FeatureBasis,
 }
 
 /// Why a baseline cannot be built or used.
@@ -159,6 +173,9 @@ pub enum BuildError {
         /// What is expected.
         expected: &'static str,
     },
+    /// The windows disagree on what their features depend on.
+    #[error("{0}")]
+    Basis(String),
     /// The JSON is of another layout version.
     #[error(
         "baseline schema_version {found}, this gearcm reads version {expected}: rebuild the baseline with `gearcm baseline`"
@@ -318,6 +335,12 @@ impl Baseline {
             }
         }
         let windows = set.records.len() as u64;
+        let basis = FeatureBasis::of_set(
+            &set,
+            bins.iter()
+                .map(|b| b.features.keys().map(String::as_str).collect()),
+        )
+        .map_err(BuildError::Basis)?;
         Ok(Baseline {
             schema_version: BASELINE_SCHEMA_VERSION,
             kind,
@@ -331,6 +354,7 @@ impl Baseline {
             bins,
             warnings,
             model: Default::default(),
+            basis,
         })
     }
 

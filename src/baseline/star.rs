@@ -8,6 +8,7 @@ use super::FeatureSet;
 /// Healthy TSA variances of one operating bin (units²), medians over its windows: what NA4*
 /// and FM4* divide by.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ShaftVariances {
     /// Pinion residual-signal variance.
     pub pinion_residual: Option<f64>,

@@ -15,6 +15,7 @@ pub const MAD_TO_SIGMA: f64 = 1.482_602_218_505_602;
 
 /// Robust summary of one feature's healthy values.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RobustStats {
     /// Number of finite values used.
     pub count: u64,

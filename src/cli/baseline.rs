@@ -13,6 +13,7 @@ use crate::io::scenario::load_scenario;
 use crate::pipeline::Warnings;
 use crate::pipeline::baseline::{ModelRuns, model_baseline};
 use crate::pipeline::compare::read_table;
+use crate::pipeline::inputs::unique_inputs;
 
 use super::common::{OperatingArgs, identity, operating, progress_bar};
 use super::{CliResult, print_json, say_warnings};
@@ -131,18 +132,23 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
             );
         }
         let points = operating(&args.operating, &args.tables)?;
+        // Each table once: a repeated one would count its windows twice.
+        let unique = unique_inputs(&args.tables);
+        for r in &unique.repeats {
+            errln!("warning: {r}");
+        }
         let mut set = FeatureSet::default();
-        for t in &args.tables {
-            set.merge(read_table(t, &points)?);
+        for &i in &unique.keep {
+            set.merge(read_table(&args.tables[i], &points)?);
         }
         let gear = match &args.gear {
             Some(g) => Some(identity(g)?),
             None => None,
         };
-        let sources = args
-            .tables
+        let sources = unique
+            .keep
             .iter()
-            .map(|p| p.display().to_string())
+            .map(|&i| args.tables[i].display().to_string())
             .collect();
         let rows = set.records.len();
         let b = Baseline::build(&set, BaselineKind::DataDriven, options, gear, sources)?;

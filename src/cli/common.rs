@@ -154,6 +154,9 @@ pub(crate) fn say_extracted(extracted: &Extracted) {
     for (file, e) in &extracted.failed {
         errln!("warning: skipped {file}: {e}");
     }
+    for w in &extracted.warnings {
+        errln!("warning: {w}");
+    }
 }
 
 /// A progress bar of `len` units (hidden when `quiet`).

@@ -14,10 +14,11 @@
 //!   monitored-feature list, the diagnosis, the analysis-log topics and the dashboards name
 //!   features through the compiler instead of spelling them again.
 
-/// Version of the feature table's layout, written in its `schema_version` column. Version 3
-/// added the operating point of each window (`load`, `load_unit`, `speed_rpm`, `asset_id`)
-/// after `load_nm`; version 2 renamed the head's count of non-finite samples.
-pub const FEATURE_SCHEMA_VERSION: u64 = 3;
+/// Version of the feature table's layout, written in its `schema_version` column. Version 4
+/// added each channel's `sample_rate_hz` after `nonfinite_samples`; version 3 the operating
+/// point of each window (`load`, `load_unit`, `speed_rpm`, `asset_id`) after `load_nm`;
+/// version 2 renamed the head's count of non-finite samples.
+pub const FEATURE_SCHEMA_VERSION: u64 = 4;
 
 /// What a column of the feature table is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -412,6 +413,9 @@ pub struct FeatureRow {
     pub asset_id: String,
     /// The log's label (metadata), empty when none.
     pub label: String,
+    /// Sampling rate of the channel (Hz), which the features depend on (bandwidth, Welch
+    /// resolution, samples per window); `None` only for rows built by hand.
+    pub sample_rate_hz: Option<f64>,
     /// The window's features.
     pub features: WindowFeatures,
 }
@@ -443,6 +447,9 @@ row_head! {
     /// NaN or infinite samples of the window (the `nonfinite_count` feature, kept under this
     /// name by the table's layout version 2).
     [bookkeeping] nonfinite_samples: Count = |r| r.features.nonfinite_count,
+    /// Sampling rate of the channel (Hz): baselines record it and `compare` judges only
+    /// windows of the rate (and length) of the baseline's (layout version 3).
+    [bookkeeping] sample_rate_hz: Float = |r| r.sample_rate_hz,
     /// [`FEATURE_SCHEMA_VERSION`].
     [identification] schema_version: Count = |_r| FEATURE_SCHEMA_VERSION,
 }

@@ -1,5 +1,6 @@
 //! Baseline files: a [`Baseline`] as pretty JSON, written atomically and read back with its
-//! schema version checked.
+//! schema version checked, no key it does not know (serde's message names the key and the
+//! line) and its values validated ([`Baseline::validate`]).
 
 use std::path::{Path, PathBuf};
 
@@ -53,6 +54,15 @@ pub enum BaselineFileError {
         /// The file.
         path: PathBuf,
     },
+    /// A value that cannot be right (a deleted feature, a negative MAD, ...).
+    #[error("{path}: {source}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The key, the value and what is expected.
+        #[source]
+        source: crate::baseline::Invalid,
+    },
     /// No operating bin.
     #[error("{path}: the baseline has no operating bin")]
     Empty {
@@ -75,7 +85,7 @@ pub fn write_baseline(b: &Baseline, out: &Path) -> Result<PathBuf, BaselineFileE
     })
 }
 
-/// Reads and checks a baseline.
+/// Reads and checks a baseline: JSON, schema version, keys, values.
 pub fn read_baseline(path: &Path) -> Result<Baseline, BaselineFileError> {
     let text = std::fs::read_to_string(path).map_err(|source| BaselineFileError::Read {
         path: path.to_path_buf(),
@@ -106,5 +116,9 @@ pub fn read_baseline(path: &Path) -> Result<Baseline, BaselineFileError> {
             path: path.to_path_buf(),
         });
     }
+    b.validate().map_err(|source| BaselineFileError::Invalid {
+        path: path.to_path_buf(),
+        source,
+    })?;
     Ok(b)
 }

@@ -91,26 +91,61 @@ pub fn judgeable(extracted: Extracted, baseline: &Baseline) -> (FeatureSet, Vec<
     (FeatureSet::from_rows(&rows), failed)
 }
 
-/// The verdicts of `set` against `baseline`, then one unanalysed verdict per failed input.
+/// The windows of `set` that `baseline` can judge, and the logs it cannot (name and reason):
+/// a log with a window of another sampling rate, window length or tooth counts than the
+/// baseline's basis ([`crate::baseline::FeatureBasis::outside`]) is left out whole, with the
+/// first such reason.
+pub fn within_basis(set: &FeatureSet, baseline: &Baseline) -> (FeatureSet, Vec<(String, String)>) {
+    let mut outside: Vec<(String, String)> = Vec::new();
+    for r in &set.records {
+        if outside.iter().any(|(f, _)| *f == r.file) {
+            continue;
+        }
+        if let Some(reason) = baseline.basis.outside(set, r) {
+            outside.push((r.file.clone(), reason));
+        }
+    }
+    if outside.is_empty() {
+        return (set.clone(), outside);
+    }
+    let kept = FeatureSet {
+        names: set.names.clone(),
+        records: set
+            .records
+            .iter()
+            .filter(|r| !outside.iter().any(|(f, _)| *f == r.file))
+            .cloned()
+            .collect(),
+    };
+    (kept, outside)
+}
+
+/// The verdicts of `set` against `baseline` (the windows [`within_basis`] keeps; a log it
+/// leaves out is unanalysed with the reason), then one unanalysed verdict per failed input.
 pub fn verdicts(
     set: &FeatureSet,
     failed: Vec<(String, String)>,
     baseline: &Baseline,
     options: &CompareOptions,
 ) -> Vec<LogVerdict> {
+    let (set, outside) = within_basis(set, baseline);
     let mut verdicts = if set.records.is_empty() {
         Vec::new()
     } else {
-        compare(set, baseline, options)
+        compare(&set, baseline, options)
     };
+    for (file, reason) in outside {
+        verdicts.push(unanalysed_log(&file, &reason));
+    }
     for (file, reason) in failed {
         verdicts.push(unanalysed_log(&file, &reason));
     }
     verdicts
 }
 
-/// Reads `inputs` (raw logs through the feature stage with `settings`, tables as they are),
-/// gives them the operating points of `operating` and compares them with `baseline`.
+/// Reads `inputs` (raw logs through the feature stage with `settings`, tables as they are;
+/// each file once, a repeat named in `notes`), gives them the operating points of `operating`
+/// and compares them with `baseline`.
 pub fn compare_inputs(
     inputs: &[PathBuf],
     settings: &ExtractSettings,
@@ -119,10 +154,16 @@ pub fn compare_inputs(
     options: CompareOptions,
     progress: &Progress<'_>,
 ) -> Compared {
-    let (tables, logs): (Vec<&PathBuf>, Vec<&PathBuf>) = inputs.iter().partition(|p| is_table(p));
+    // Each file once: a repeated input would repeat its verdict.
+    let unique = super::inputs::unique_inputs(inputs);
+    let (tables, logs): (Vec<&PathBuf>, Vec<&PathBuf>) = unique
+        .keep
+        .iter()
+        .map(|&i| &inputs[i])
+        .partition(|p| is_table(p));
     let mut set = FeatureSet::default();
     let mut failed: Vec<(String, String)> = Vec::new();
-    let mut notes = Vec::new();
+    let mut notes = unique.repeats;
     for t in &tables {
         match read_table(t, operating) {
             Ok(s) => set.merge(s),
@@ -138,6 +179,7 @@ pub fn compare_inputs(
         operating.apply_rows(&mut extracted.rows);
         plots = extracted.plots.clone();
         notes.extend(extracted.discontinuities.iter().cloned());
+        notes.extend(extracted.warnings.iter().cloned());
         notes.extend(
             extracted
                 .failed

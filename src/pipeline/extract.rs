@@ -23,7 +23,12 @@ use super::tacho::pulse_times;
 use super::windows::ChannelWindows;
 use super::{Progress, one_line};
 
-/// Rows of a CSV log read at a time.
+/// Cells of a CSV log read at a time (8 MiB of `f64`): a block holds this many cells over all
+/// channels, so a file of 10,000 columns is read 104 rows at a time and one of two columns
+/// 8192 rows at a time.
+const CSV_BLOCK_CELLS: usize = 1 << 20;
+
+/// Rows of a CSV log read at a time, whatever its width.
 const CSV_BLOCK_ROWS: usize = 8192;
 
 /// Unit written for CSV channels, whose files carry none.
@@ -46,6 +51,20 @@ pub enum ExtractError {
     CsvEmpty {
         /// The log.
         file: String,
+    },
+    /// A CSV log none of whose cells parse as numbers.
+    #[error(
+        "{file}: no cell of any channel parses as a number (first cell of `{channel}`: {cell}; delimiter `{delimiter}`): not a log of samples"
+    )]
+    CsvUnparsable {
+        /// The log.
+        file: String,
+        /// Its first channel.
+        channel: String,
+        /// Its first cell ([`crate::io::csv_log::excerpt`]).
+        cell: String,
+        /// The delimiter found in the header.
+        delimiter: char,
     },
     /// The MCAP log cannot be read.
     #[error(transparent)]
@@ -195,6 +214,9 @@ pub struct LogFeatures {
     pub summary: serde_json::Value,
     /// Gaps and overlaps met (one line each).
     pub discontinuities: Vec<String>,
+    /// What the caller should hear about the log that is neither a failure nor a
+    /// discontinuity (a CSV channel none of whose cells parse), one line each.
+    pub warnings: Vec<String>,
 }
 
 /// A log that was read: its name, the tooth counts its features used and its rows.
@@ -224,6 +246,9 @@ pub struct Extracted {
     pub failed: Vec<(String, String)>,
     /// Gaps and overlaps met, one line each.
     pub discontinuities: Vec<String>,
+    /// Warnings about logs that were read (channels with no number, duplicated inputs), one
+    /// line each.
+    pub warnings: Vec<String>,
 }
 
 impl Extracted {
@@ -242,6 +267,7 @@ impl Extracted {
                     all.plots.extend(o.plots);
                     all.files.push(o.summary);
                     all.discontinuities.extend(o.discontinuities);
+                    all.warnings.extend(o.warnings);
                 }
                 Err(e) => all.failed.push((name.clone(), one_line(&e))),
             }
@@ -256,26 +282,35 @@ impl Extracted {
     }
 }
 
-/// Extracts the features of the log files `paths` in parallel; `progress` is called as each
-/// file ends.
+/// Extracts the features of the log files `paths` in parallel, each file once
+/// ([`super::inputs::unique_inputs`]: a repeated input is named in `warnings`); `progress` is
+/// called as each file ends.
 pub fn extract_files(
     paths: &[impl AsRef<Path> + Sync],
     settings: &ExtractSettings,
     progress: &Progress<'_>,
 ) -> Extracted {
-    let outcomes: Vec<Result<LogFeatures, ExtractError>> = paths
+    let unique = super::inputs::unique_inputs(paths);
+    let outcomes: Vec<Result<LogFeatures, ExtractError>> = unique
+        .keep
         .par_iter()
-        .map(|path| {
-            let r = extract_file(path.as_ref(), settings);
+        .map(|&i| {
+            let r = extract_file(paths[i].as_ref(), settings);
             progress();
             r
         })
         .collect();
-    let names: Vec<String> = paths
+    let names: Vec<String> = unique
+        .keep
         .iter()
-        .map(|p| p.as_ref().display().to_string())
+        .map(|&i| paths[i].as_ref().display().to_string())
         .collect();
-    Extracted::gather(&names, outcomes)
+    for _ in &unique.repeats {
+        progress();
+    }
+    let mut all = Extracted::gather(&names, outcomes);
+    all.warnings.splice(0..0, unique.repeats);
+    all
 }
 
 /// The features of one log file (CSV by its name, else MCAP).
@@ -383,6 +418,7 @@ fn finish(
         plots,
         summary,
         discontinuities,
+        warnings: Vec::new(),
     }
 }
 
@@ -397,44 +433,68 @@ pub fn extract_csv(path: &Path, settings: &ExtractSettings) -> Result<LogFeature
     let mut channels = log
         .channels()
         .iter()
-        .map(|c| ChannelWindows::new(&file, c, CSV_UNIT, fs, settings.window_s))
+        .map(|c| ChannelWindows::new_shared(&file, c, CSV_UNIT, fs, settings.window_s))
         .collect::<Result<Vec<_>, _>>()?;
+    // One extractor for every column: all have the same rate and window length.
+    let mut extractor = match channels.first() {
+        Some(c) => c.new_extractor(&file)?,
+        None => return Err(ExtractError::CsvEmpty { file }),
+    };
+    let block_rows = (CSV_BLOCK_CELLS / channels.len().max(1)).clamp(1, CSV_BLOCK_ROWS);
     let mut columns: Vec<Vec<f64>> = Vec::new();
     loop {
         for c in columns.iter_mut() {
             c.clear();
         }
         let first = log.rows_read();
-        let n = log.read_rows(CSV_BLOCK_ROWS, &mut columns)?;
+        let n = log.read_rows(block_rows, &mut columns)?;
         if n == 0 {
             break;
         }
         for (ch, col) in channels.iter_mut().zip(&columns) {
-            ch.push(first, col, &file, &kin)?;
+            ch.push_with(&mut extractor, first, col, &file, &kin)?;
         }
     }
+    drop(columns);
     if log.rows_read() == 0 {
         return Err(ExtractError::CsvEmpty { file });
     }
+    let unparsable = log.unparsable_channels();
+    let cell_of = |c: usize| log.first_unparsable()[c].clone().unwrap_or_default();
+    if unparsable.len() == channels.len() {
+        return Err(ExtractError::CsvUnparsable {
+            file,
+            channel: log.channels()[0].clone(),
+            cell: cell_of(0),
+            delimiter: log.delimiter(),
+        });
+    }
+    let mut warnings = Vec::new();
+    for &c in unparsable.iter().rev() {
+        warnings.push(format!(
+            "{file}: channel `{}`: none of its {} cells parses as a number (the first is {}): the channel gives no feature row",
+            log.channels()[c],
+            log.rows_read(),
+            cell_of(c)
+        ));
+        channels.remove(c);
+    }
+    warnings.reverse();
     let extra = json!({
         "rows_read": log.rows_read(),
+        "delimiter": log.delimiter().to_string(),
         "unparsable_cells": log.unparsable_cells(),
         "nonfinite_cells": log.nonfinite_cells(),
+        "unparsable_channels": unparsable.iter().map(|&c| log.channels()[c].clone()).collect::<Vec<_>>(),
     });
     let teeth_from = if settings.teeth.is_some() {
         "--gear"
     } else {
         "none"
     };
-    Ok(finish(
-        &file,
-        "csv",
-        channels,
-        &kin,
-        teeth_from,
-        extra,
-        Vec::new(),
-    ))
+    let mut features = finish(&file, "csv", channels, &kin, teeth_from, extra, Vec::new());
+    features.warnings = warnings;
+    Ok(features)
 }
 
 /// The pinion torque (N m) of a gearcm simulation, from the `config` key of its metadata

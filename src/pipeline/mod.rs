@@ -23,6 +23,7 @@ pub mod detection;
 pub mod extract;
 pub mod flag_table;
 pub mod generate;
+pub mod inputs;
 pub mod labels;
 pub mod recording;
 pub mod report;

@@ -2,6 +2,11 @@
 //! full window handed to the channel's [`Extractor`] as it fills, so memory holds one window
 //! per channel whatever the length of the log.
 //!
+//! The channels of a CSV log share one extractor ([`ChannelWindows::new_shared`] and
+//! [`ChannelWindows::push_with`]): an extractor's plans and work buffers are several window
+//! lengths, so 10,000 columns with one each would hold 10,000 copies of what one of them
+//! needs at a time. Each shared channel keeps only the plot of its last window.
+//!
 //! A window left shorter at the end of a channel, or before a gap in its sample indices, is
 //! dropped and counted; samples that overlap ones already seen are skipped.
 
@@ -30,7 +35,10 @@ pub struct ChannelWindows {
     start_index: u64,
     /// Channel sample index the next sample will have.
     next_index: u64,
-    extractor: Extractor,
+    /// The channel's own extractor; `None` when it shares one ([`ChannelWindows::push_with`]).
+    extractor: Option<Extractor>,
+    /// The last window's spectrum step, spectrum and TSAs, kept when the extractor is shared.
+    kept_plot: Option<(f64, Vec<f64>, [Vec<f64>; 2])>,
     run: RunState,
     /// The rows of the full windows so far.
     pub rows: Vec<FeatureRow>,
@@ -57,6 +65,20 @@ impl ChannelWindows {
         sample_rate_hz: f64,
         window_s: f64,
     ) -> Result<Self, ExtractError> {
+        let mut windows = Self::new_shared(file, channel, unit, sample_rate_hz, window_s)?;
+        windows.extractor = Some(windows.new_extractor(file)?);
+        Ok(windows)
+    }
+
+    /// Windows of a channel without an extractor of its own: its windows go to the one given
+    /// to [`ChannelWindows::push_with`] (made by [`ChannelWindows::new_extractor`]).
+    pub fn new_shared(
+        file: &str,
+        channel: &str,
+        unit: &str,
+        sample_rate_hz: f64,
+        window_s: f64,
+    ) -> Result<Self, ExtractError> {
         let window_len = (window_s * sample_rate_hz).round() as usize;
         if window_len < MIN_WINDOW_SAMPLES {
             return Err(ExtractError::WindowTooShort {
@@ -67,16 +89,6 @@ impl ChannelWindows {
                 samples: window_len,
             });
         }
-        let extractor = Extractor::new(
-            sample_rate_hz,
-            window_len,
-            ExtractorConfig::for_window(sample_rate_hz, window_len),
-        )
-        .map_err(|source| ExtractError::Extractor {
-            file: file.to_string(),
-            channel: channel.to_string(),
-            source,
-        })?;
         Ok(Self {
             channel: channel.to_string(),
             unit: unit.to_string(),
@@ -85,7 +97,8 @@ impl ChannelWindows {
             buf: Vec::with_capacity(window_len),
             start_index: 0,
             next_index: 0,
-            extractor,
+            extractor: None,
+            kept_plot: None,
             run: RunState::default(),
             rows: Vec::new(),
             start_time_ns: None,
@@ -94,6 +107,20 @@ impl ChannelWindows {
             dropped_windows: 0,
             dropped_samples: 0,
             nonfinite_samples: 0,
+        })
+    }
+
+    /// An extractor for this channel's rate and window length.
+    pub fn new_extractor(&self, file: &str) -> Result<Extractor, ExtractError> {
+        Extractor::new(
+            self.sample_rate_hz,
+            self.window_len,
+            ExtractorConfig::for_window(self.sample_rate_hz, self.window_len),
+        )
+        .map_err(|source| ExtractError::Extractor {
+            file: file.to_string(),
+            channel: self.channel.clone(),
+            source,
         })
     }
 
@@ -106,7 +133,8 @@ impl ChannelWindows {
         }
     }
 
-    /// Adds samples whose first has channel index `first_index`.
+    /// Adds samples whose first has channel index `first_index`, extracted by the channel's
+    /// own extractor.
     pub fn push<T: Copy + Into<f64>>(
         &mut self,
         first_index: u64,
@@ -114,6 +142,25 @@ impl ChannelWindows {
         file: &str,
         kin: &Kinematics,
     ) -> Result<(), ExtractError> {
+        let Some(mut extractor) = self.extractor.take() else {
+            unreachable!("push on windows made by new_shared: use push_with");
+        };
+        let r = self.push_with(&mut extractor, first_index, samples, file, kin);
+        self.extractor = Some(extractor);
+        r
+    }
+
+    /// Adds samples whose first has channel index `first_index`, extracted by `extractor`
+    /// (one of this channel's rate and window length); the plot of each window is kept.
+    pub fn push_with<T: Copy + Into<f64>>(
+        &mut self,
+        extractor: &mut Extractor,
+        first_index: u64,
+        samples: &[T],
+        file: &str,
+        kin: &Kinematics,
+    ) -> Result<(), ExtractError> {
+        let shared = self.extractor.is_none();
         let mut samples = samples;
         if first_index > self.next_index {
             // Gap: the window in progress would span missing samples.
@@ -132,8 +179,7 @@ impl ChannelWindows {
             self.next_index += 1;
             if self.buf.len() == self.window_len {
                 let window_start_s = self.start_index as f64 / self.sample_rate_hz;
-                let features = self
-                    .extractor
+                let features = extractor
                     .extract(&self.buf, window_start_s, kin, &mut self.run)
                     .map_err(|source: FeatureError| ExtractError::Window {
                         file: file.to_string(),
@@ -163,8 +209,20 @@ impl ChannelWindows {
                         .map(|f| f * 60.0),
                     asset_id: String::new(),
                     label: self.label.clone(),
+                    sample_rate_hz: Some(self.sample_rate_hz),
                     features,
                 });
+                if shared {
+                    let spectrum = extractor.spectrum();
+                    self.kept_plot = Some((
+                        spectrum.frequency_step_hz,
+                        spectrum.amplitude.clone(),
+                        [
+                            extractor.last_tsa(false).to_vec(),
+                            extractor.last_tsa(true).to_vec(),
+                        ],
+                    ));
+                }
                 self.buf.clear();
                 self.start_index = self.next_index;
             }
@@ -175,18 +233,23 @@ impl ChannelWindows {
     /// The plot of the last full window, if there was one.
     pub fn plot(&self, teeth: Option<(u32, u32)>) -> Option<ChannelPlot> {
         let last = self.rows.last()?;
-        let spectrum = self.extractor.spectrum();
+        let (frequency_step_hz, amplitude, tsa) = match (&self.extractor, &self.kept_plot) {
+            (Some(e), _) => (
+                e.spectrum().frequency_step_hz,
+                e.spectrum().amplitude.clone(),
+                [e.last_tsa(false).to_vec(), e.last_tsa(true).to_vec()],
+            ),
+            (None, Some((step, amplitude, tsa))) => (*step, amplitude.clone(), tsa.clone()),
+            (None, None) => return None,
+        };
         Some(ChannelPlot {
             file: last.file.clone(),
             channel: self.channel.clone(),
             unit: self.unit.clone(),
             window_start_s: last.window_start_s,
-            frequency_step_hz: spectrum.frequency_step_hz,
-            amplitude: spectrum.amplitude.clone(),
-            tsa: [
-                self.extractor.last_tsa(false).to_vec(),
-                self.extractor.last_tsa(true).to_vec(),
-            ],
+            frequency_step_hz,
+            amplitude,
+            tsa,
             shaft_hz: last.features.shaft_frequency_hz,
             gear_shaft_hz: last.features.gear_shaft_frequency_hz,
             mesh_hz: last.features.mesh_frequency_hz,

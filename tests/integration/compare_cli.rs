@@ -95,7 +95,7 @@ fn build_fixture() -> (PathBuf, PathBuf, PathBuf) {
         "rows = table rows"
     );
     assert_eq!(j["kind"], "data-driven");
-    assert_eq!(j["schema_version"], 1);
+    assert_eq!(j["schema_version"], 2);
     (baseline, logs[2].clone(), features)
 }
 
@@ -221,7 +221,7 @@ fn bad_baselines_and_tables_are_errors_naming_the_file() {
     let old = tmp("old-baseline.json");
     std::fs::write(
         &old,
-        text.replacen("\"schema_version\": 1", "\"schema_version\": 99", 1),
+        text.replacen("\"schema_version\": 2", "\"schema_version\": 99", 1),
     )
     .unwrap();
     let o = run(&[

@@ -64,6 +64,7 @@ pub(crate) fn sample_rows() -> Vec<FeatureRow> {
                 speed_rpm: Some(1500.0),
                 asset_id: "gearbox-7".into(),
                 label: "healthy".into(),
+                sample_rate_hz: Some(fs),
                 features,
             });
         }

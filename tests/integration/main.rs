@@ -1,5 +1,8 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
 
+mod bad_baseline;
+mod bad_csv;
+mod bad_mcap;
 mod baseline_flags;
 mod cli;
 mod cli_layout;

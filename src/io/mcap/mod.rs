@@ -349,6 +349,50 @@ pub enum McapError {
         #[source]
         source: ::mcap::McapError,
     },
+    /// The file uses a feature of the MCAP format this reader does not implement (a chunk
+    /// compression other than none, lz4 and zstd): the file may be valid, gearcm cannot read it.
+    #[error(
+        "`{path}` uses {feature} (near byte {offset}), which gearcm does not read ({supported}): the file is not corrupt, rewrite it with a supported option (e.g. `mcap convert` or the writer's compression setting)"
+    )]
+    Unsupported {
+        /// The file.
+        path: PathBuf,
+        /// What it uses (`chunk compression "bz2"`).
+        feature: String,
+        /// What is read instead.
+        supported: &'static str,
+        /// Bytes read when it was met.
+        offset: u64,
+    },
+    /// A run of zero bytes where a record should start: opcode 0x00 is reserved by the MCAP
+    /// specification, so the file was overwritten with zeros there (a chunk zeroed by a failed
+    /// write, a sparse copy, a disk fault), not cut short.
+    #[error(
+        "`{path}` holds zero bytes where a record should start, near byte {offset} (of {file_len}){after}: opcode 0x00 is not a record, so a region of the file was zeroed (failed write, sparse copy or disk fault); the file is full length, not cut short"
+    , after = match last_good { Some(good) => format!(", after {good}"), None => String::new() })]
+    Zeroed {
+        /// The file.
+        path: PathBuf,
+        /// Bytes read when the zeros were met.
+        offset: u64,
+        /// The file's length.
+        file_len: u64,
+        /// The last block read intact before them.
+        last_good: Option<String>,
+    },
+    /// A record runs past the end of a file that ends with the MCAP magic: the file is full
+    /// length and a length field inside it is wrong.
+    #[error(
+        "`{path}` is damaged inside: a record read up to byte {offset} claims more bytes than the file holds ({file_len}), yet the file ends with the MCAP magic, so it is full length: a length field inside it was overwritten"
+    )]
+    DamagedLength {
+        /// The file.
+        path: PathBuf,
+        /// Bytes read when the end was met.
+        offset: u64,
+        /// The file's length.
+        file_len: u64,
+    },
     /// A metadata record longer than the reader accepts.
     #[error(
         "metadata record `{name}` of `{path}` at byte {offset} claims {length} bytes, more than the {limit} bytes accepted"

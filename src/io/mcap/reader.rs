@@ -95,8 +95,10 @@ impl LogReader {
     /// Opens a log: reads its summary (or scans a file without one), lists its
     /// `gearcm.VibrationBlock` channels and parses its `gearcm` metadata record.
     ///
-    /// Errors: [`McapError::Truncated`] or [`McapError::Corrupt`] (with the byte offset) for a
-    /// damaged file, [`McapError::NoVibrationChannel`] (naming the topics found) for an MCAP
+    /// Errors: [`McapError::Truncated`] (cut short), [`McapError::Zeroed`] (zero bytes where a
+    /// record starts), [`McapError::DamagedLength`] (full length, a length field wrong) or
+    /// [`McapError::Corrupt`] (with the byte offset) for a damaged file,
+    /// [`McapError::Unsupported`] for a chunk compression other than lz4 and zstd, [`McapError::NoVibrationChannel`] (naming the topics found) for an MCAP
     /// file without gearcm channels, [`McapError::BadMetadata`] for a `gearcm` record that lacks
     /// a required key.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, McapError> {
@@ -359,6 +361,15 @@ impl Iterator for Blocks {
                 }
                 LinearReadEvent::Record { opcode, data } => (opcode, data),
             };
+            if opcode == ZERO_OPCODE {
+                let error = McapError::Zeroed {
+                    path: self.path.clone(),
+                    offset: self.offset,
+                    file_len: self.file_len,
+                    last_good: self.last_good(),
+                };
+                return self.fail(error);
+            }
             if opcode != op::MESSAGE {
                 continue;
             }
@@ -486,8 +497,27 @@ fn feed(
     Ok(())
 }
 
-/// A streaming read error as gearcm's error: an early end is a truncated file, anything else a
-/// corrupt one.
+/// The compressions a chunk may use that this build reads.
+const SUPPORTED_COMPRESSIONS: &str = "chunks uncompressed, lz4 or zstd";
+
+/// Whether the file ends with the MCAP magic (so it was not cut short).
+fn ends_with_magic(path: &Path, file_len: u64) -> bool {
+    let magic = ::mcap::MAGIC;
+    if file_len < magic.len() as u64 {
+        return false;
+    }
+    let mut tail = vec![0; magic.len()];
+    File::open(path)
+        .and_then(|mut f| {
+            f.seek(SeekFrom::Start(file_len - magic.len() as u64))?;
+            f.read_exact(&mut tail)
+        })
+        .is_ok_and(|()| tail == magic)
+}
+
+/// A streaming read error as gearcm's error: an early end of a file that lacks its closing
+/// magic is a truncated file, of one that has it a damaged length; an unknown compression is
+/// unsupported; anything else corrupt.
 fn stream_error(
     path: &Path,
     offset: u64,
@@ -496,10 +526,23 @@ fn stream_error(
     source: ::mcap::McapError,
 ) -> McapError {
     match source {
+        ::mcap::McapError::UnexpectedEof if ends_with_magic(path, file_len) => {
+            McapError::DamagedLength {
+                path: path.to_path_buf(),
+                offset,
+                file_len,
+            }
+        }
         ::mcap::McapError::UnexpectedEof => McapError::Truncated {
             path: path.to_path_buf(),
             offset,
             file_len,
+        },
+        ::mcap::McapError::UnsupportedCompression(name) => McapError::Unsupported {
+            path: path.to_path_buf(),
+            feature: format!("chunk compression {name:?}"),
+            supported: SUPPORTED_COMPRESSIONS,
+            offset,
         },
         source => McapError::Corrupt {
             path: path.to_path_buf(),
@@ -510,6 +553,9 @@ fn stream_error(
         },
     }
 }
+
+/// Opcode 0x00: reserved by the MCAP specification, never a record; what zeroed bytes read as.
+const ZERO_OPCODE: u8 = 0x00;
 
 /// The summary section, `Ok(None)` if the footer says there is none.
 fn read_summary(file: &mut File, file_len: u64) -> Result<Option<::mcap::Summary>, io::Error> {
@@ -631,6 +677,14 @@ fn scan(path: &Path, file: File, file_len: u64) -> Result<Directory, McapError> 
             }
             LinearReadEvent::Record { opcode, data } => (opcode, data),
         };
+        if opcode == ZERO_OPCODE {
+            return Err(McapError::Zeroed {
+                path: path.to_path_buf(),
+                offset,
+                file_len,
+                last_good: None,
+            });
+        }
         if opcode == op::DATA_END {
             past_data_end = true;
         }
