@@ -16,6 +16,7 @@ mod feature_row;
 mod features;
 mod features_cli;
 mod features_crack;
+mod fuzz;
 mod geometry;
 mod identity;
 mod in_memory;
