@@ -289,13 +289,18 @@ fn peak_rss_kib(dir: &Path, args: &[&str]) -> Option<(Output, u64)> {
 
 #[test]
 fn csv_of_ten_thousand_columns_reads_in_memory_proportional_to_what_is_kept() {
-    // `/usr/bin/time -v gearcm features wide.csv --sample-rate-hz 1000 --window-s 0.1 --out
-    // f.parquet`: 10,000 channels of 250 samples (2 windows of 100 each, 50 left over).
-    // Before: 4 GB (blocks of 8,192 rows of every channel, 655 MB of cells alone).
+    // `/usr/bin/time -v gearcm features wide.csv --sample-rate-hz 1000 --window-s 1 --out
+    // f.parquet`: 10,000 channels of 1,200 samples (one window of 1,000 each, 200 left over),
+    // 54 MB. Before: 721 MB peak (release build of the commit before issue 15 part B): blocks
+    // of 8,192 rows of every channel, and one extractor per channel.
     let dir = test_dir("wide");
     let channels = 10_000;
-    let rows = 250;
-    let mut text = String::with_capacity(channels * rows * 8);
+    let rows = 1_200;
+    // Cells: one decimal in -9.9..9.9 from a fixed table (what they are does not matter).
+    let cells: Vec<String> = (0..4096)
+        .map(|k| format!("{:.1}", ((k * 37) % 199) as f64 / 10.0 - 9.9))
+        .collect();
+    let mut text = String::with_capacity(channels * rows * 5);
     let names: Vec<String> = (0..channels).map(|c| format!("c{c}")).collect();
     text.push_str(&names.join(","));
     text.push('\n');
@@ -304,7 +309,7 @@ fn csv_of_ten_thousand_columns_reads_in_memory_proportional_to_what_is_kept() {
             if c > 0 {
                 text.push(',');
             }
-            write!(text, "{:.4}", tone(n + c)).unwrap();
+            text.push_str(&cells[(n * 7 + c) % cells.len()]);
         }
         text.push('\n');
     }
@@ -316,7 +321,7 @@ fn csv_of_ten_thousand_columns_reads_in_memory_proportional_to_what_is_kept() {
         "--sample-rate-hz",
         "1000",
         "--window-s",
-        "0.1",
+        "1",
         "--out",
         "f.parquet",
         "--json",
@@ -325,12 +330,13 @@ fn csv_of_ten_thousand_columns_reads_in_memory_proportional_to_what_is_kept() {
         return;
     };
     assert!(out.status.success(), "{}", stderr(&out));
-    assert_eq!(json(&out)["rows"], 2 * channels);
+    assert_eq!(json(&out)["rows"], channels);
     eprintln!("peak RSS {kib} KiB for {channels} channels");
-    // What is kept: per channel one window (100 f64), its extractor's buffers and plans (a few
-    // window lengths each), two feature rows (~100 values each) and a plot; per file one block
-    // of at most 2^20 cells (8 MiB). 400 MB is 40 kB per channel, a tenth of the 4 GB before.
-    assert!(kib < 400 * 1024, "peak RSS {kib} KiB");
+    // What is kept: per channel one window of 1,000 f64 (80 MB in all) and one feature row
+    // (about 1.5 kB: 15 MB), one block of at most 2^20 cells (8 MiB), one extractor, then the
+    // table written. 300 MiB leaves room for the allocator and the Parquet writer and is well
+    // under the 721 MB before (167 MB measured with this build's debug binary).
+    assert!(kib < 300 * 1024, "peak RSS {kib} KiB");
 }
 
 #[test]

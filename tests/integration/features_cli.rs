@@ -145,7 +145,8 @@ fn csv_gz_gives_rows_per_channel_and_window_with_closed_form_rms() {
     assert_eq!(num(&rows[1], "nonfinite_samples"), 0.0);
     for r in &rows {
         assert_eq!(r["unit"], "unknown");
-        assert_eq!(r["schema_version"], "3");
+        assert_eq!(r["sample_rate_hz"], "1000");
+        assert_eq!(r["schema_version"], "4");
         assert!(r["file"].ends_with("tone.csv.gz"));
     }
 }

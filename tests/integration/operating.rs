@@ -78,7 +78,7 @@ fn a_manifest_gives_every_window_its_operating_point() {
         assert_eq!(r["load_unit"], "%");
         assert_eq!(r["asset_id"], "gearbox-7");
         assert_eq!(r["label"], "healthy");
-        assert_eq!(r["schema_version"], "3");
+        assert_eq!(r["schema_version"], "4");
         // No tacho, no --shaft-hz and no tooth counts: the tone's line is what tacholess
         // detection finds, so the speed is measured where it finds one and the manifest's
         // 1500 rpm only where it does not.
