@@ -26,6 +26,7 @@ pub mod flag_table;
 pub mod generate;
 pub mod inputs;
 pub mod labels;
+pub mod output_lock;
 pub mod recording;
 pub mod report;
 pub mod simulate;

@@ -376,40 +376,13 @@ fn fuzz_scenario_toml() {
     );
 }
 
-/// Points a sweep text asks for (grid list lengths times replicates times draws), where it
-/// parses as TOML.
-fn sweep_size(text: &str) -> f64 {
-    let Ok(v) = text.parse::<toml::Table>() else {
-        return 0.0;
-    };
-    let int = |t: Option<&toml::Value>, key: &str| {
-        t.and_then(|t| t.get(key))
-            .and_then(toml::Value::as_integer)
-            .map_or(1.0, |n| n.max(1) as f64)
-    };
-    let grid = v.get("grid");
-    let lists: f64 = grid.and_then(toml::Value::as_table).map_or(1.0, |g| {
-        g.values()
-            .filter_map(toml::Value::as_array)
-            .map(|a| a.len().max(1) as f64)
-            .product()
-    });
-    lists * int(grid, "replicates") * int(v.get("random"), "draws")
-}
-
-/// Sweeps of more points than this are not handed to the parser by the fuzzer: until the
-/// lazy sweep expansion of issue 15 part A lands, `draws = 4000000000` aborts the process on
-/// allocation (an abort, not a panic, would end the whole test binary).
-const SWEEP_POINTS_FUZZED: f64 = 1e5;
-
 #[test]
 fn fuzz_sweep_toml() {
     let path = Path::new("datasets/sweeps/fuzz.toml");
+    // A sweep of more points than `MAX_SWEEP_POINTS` is refused before it is expanded, so a
+    // mutated `draws = 4000000000` is an error, not an allocation that aborts the process.
     fuzz("sweep", corpus(&["datasets/sweeps"], ".toml"), |bytes| {
-        let text = String::from_utf8_lossy(bytes);
-        if sweep_size(&text) <= SWEEP_POINTS_FUZZED {
-            let _ = parse_sweep(Source::Bundled, &text, path);
-        }
+        let _ = parse_sweep(Source::Bundled, &String::from_utf8_lossy(bytes), path);
     });
 }
 
