@@ -20,7 +20,7 @@ use crate::io::mcap::{LogReader, McapError, TOPIC_TACHO, VIBRATION_TOPIC_PREFIX}
 
 use super::source::LogSource;
 use super::tacho::pulse_times;
-use super::windows::ChannelWindows;
+use super::windows::{ChannelWindows, plausible_sample_rate};
 use super::{Progress, one_line};
 
 /// Cells of a CSV log read at a time (8 MiB of `f64`): a block holds this many cells over all
@@ -599,6 +599,14 @@ pub fn extract_log<S: LogSource>(
             None
         }
         (None, Some(t)) => {
+            let sample_rate_hz = log.channels()[t].sample_rate_hz;
+            if !plausible_sample_rate(sample_rate_hz) {
+                return Err(ExtractError::SampleRate {
+                    file,
+                    channel: TOPIC_TACHO.to_string(),
+                    sample_rate_hz,
+                });
+            }
             let p = pulse_times(log, t).map_err(|source| ExtractError::Tacho {
                 file: file.clone(),
                 source: Box::new(source),
