@@ -7,8 +7,13 @@ with gearcm's schema (src/io/gearcm.proto compiled by grpcio-tools' protoc): one
 `/vibration/a` (m/s^2, 1024 Hz) and `/tacho` (V), 3 blocks of 1024 samples each, with zstd
 chunks (the writer's default), lz4 chunks, uncompressed chunks, and no chunks. CSV seeds are
 small logs in the layouts the reader accepts (comma, semicolon with decimal commas, tab, quoted
-names, gzip-less with a BOM). The baseline seed is written by the fuzz test's own run
-(`tests/fuzz/corpus/baseline/`, see its README line in tests/fuzz/README.md)."""
+names, a BOM). The baseline seed `corpus/baseline/model.json` is gearcm's own output:
+
+    gearcm baseline --model --scenario datasets/scenarios/seed000-healthy.toml --runs 2 \
+        --duration-s 1 --out tests/fuzz/corpus/baseline/model.json
+
+The conformance seed is a copy of one file of the MCAP conformance suite (MIT licence, see
+../shared/datasets/mcap-conformance/README.md)."""
 
 import math
 import os

@@ -108,6 +108,20 @@ fn zstd_compressed_log_is_read() {
     );
     // 8 s at 1,024 Hz in windows of 1 s: 8 rows.
     assert_eq!(json(&out)["rows"], 8);
+
+    // The official Python writer's default (zstd chunks): the fuzz seed written by
+    // `tests/fuzz/make_corpus.py` holds 3 blocks of 1,024 samples on `/tacho` and
+    // `/vibration/a`.
+    let python = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz/corpus/mcap/zstd.mcap");
+    let reader = LogReader::open(&python).unwrap();
+    let topics: Vec<&str> = reader.channels().iter().map(|c| c.topic.as_str()).collect();
+    assert_eq!(topics, ["/tacho", "/vibration/a"]);
+    let samples: usize = reader
+        .blocks()
+        .unwrap()
+        .map(|b| b.unwrap().samples.len())
+        .sum();
+    assert_eq!(samples, 2 * 3 * 1024);
 }
 
 /// The bytes of `path` with every length-prefixed string `from` (u32 little-endian length,
