@@ -36,6 +36,7 @@ fn write_csv(path: &Path) {
     std::fs::write(path, text).unwrap();
 }
 
+#[cfg(unix)]
 #[test]
 fn an_output_that_is_one_of_the_inputs_is_refused_through_links_too() {
     // Before: `gearcm features in.csv --sample-rate-hz 4096 --out in.csv` replaced the log
@@ -325,6 +326,7 @@ fn interrupt(args: &[&std::ffi::OsStr], dir: &Path, signal: &str) -> Option<i32>
     out.status.code()
 }
 
+#[cfg(unix)]
 #[test]
 fn sigint_and_sigterm_remove_the_temporaries_and_exit_130_and_143() {
     // Before: `gearcm simulate --scenario S --duration-s 600 --out long.mcap` stopped with
@@ -372,6 +374,7 @@ fn sigint_and_sigterm_remove_the_temporaries_and_exit_130_and_143() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+#[cfg(unix)]
 #[test]
 fn sigint_during_features_exits_130_and_writes_nothing() {
     // `gearcm features a.mcap ... --out f.parquet` stopped with Ctrl-C while reading six
