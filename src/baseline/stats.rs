@@ -18,6 +18,7 @@ pub const Z95: f64 = 1.644_853_626_951_472_2;
 
 /// Robust summary of one feature's healthy values.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RobustStats {
     /// Number of finite values used.
     pub count: u64,

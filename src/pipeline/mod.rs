@@ -24,6 +24,7 @@ pub mod detection;
 pub mod extract;
 pub mod flag_table;
 pub mod generate;
+pub mod inputs;
 pub mod labels;
 mod log_thread;
 pub mod output_lock;
