@@ -16,7 +16,7 @@ use crate::pipeline::baseline::{ModelRuns, model_baseline};
 use crate::pipeline::calibrate::calibrate;
 use crate::pipeline::compare::read_table;
 
-use super::common::{OperatingArgs, identity, operating, progress_bar};
+use super::common::{Condition, OperatingArgs, identity, operating, progress_bar};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm baseline`.
@@ -86,15 +86,6 @@ pub struct Args {
     /// The operating point of each feature table (the load of its windows).
     #[command(flatten)]
     pub operating: OperatingArgs,
-}
-
-/// `--condition` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Condition {
-    /// Pool every load of a bin.
-    None,
-    /// Follow the load.
-    Load,
 }
 
 /// Runs `gearcm baseline`.

@@ -60,6 +60,15 @@ pub struct OperatingArgs {
     pub load_unit: Option<String>,
 }
 
+/// `--condition` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Condition {
+    /// Pool every load of a bin.
+    None,
+    /// Follow the load.
+    Load,
+}
+
 /// The operating points of `inputs` from `--manifest` or `--load` (none: each log keeps its
 /// own).
 pub(crate) fn operating(args: &OperatingArgs, inputs: &[PathBuf]) -> CliResult<OperatingPoints> {

@@ -90,12 +90,24 @@ fn to_um(x: f64) -> f64 {
     format!("{x:.3}").parse().unwrap_or(x)
 }
 
+/// The study over a load range instead of 400 to 600 N·m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadSpread {
+    /// Lowest and highest pinion torque of the fleet, in percent of the scenario's torque.
+    pub torque_pct: [f64; 2],
+    /// Build the baseline with [`BaselineOptions::condition_on_load`].
+    pub condition_on_load: bool,
+}
+
 /// Runs the study on `loaded`'s pair with a fleet of `fleet_logs` healthy runs; `scale`
-/// multiplies the number of test runs (1: 100 healthy, 40 deep cracks, ...).
+/// multiplies the number of test runs (1: 100 healthy, 40 deep cracks, ...). With `loads`, the
+/// fleet's torques are drawn over that range of the scenario's torque and the test runs' over
+/// the range the fleet covers (its lowest to highest torque), so every test run is inside it.
 pub fn detection_study(
     loaded: &LoadedScenario,
     scale: f64,
     fleet_logs: u32,
+    loads: Option<LoadSpread>,
     progress: &Progress<'_>,
 ) -> Result<DetectionStudy, DetectionError> {
     let at = loaded.path.display().to_string();
@@ -107,13 +119,21 @@ pub fn detection_study(
     let limit_mm = mm_from_m(pair.pinion.profile.crack_depth_limit_m(rad_from_deg(45.0)));
     let half = to_um(0.5 * limit_mm);
     let n = |k: f64| ((k * scale).round() as u32).max(1);
-    let operating = |draws: u32| RandomConfig {
+    let design = loaded.file.operating.torque_nm;
+    let fleet_torque = loads.map_or([400.0, 600.0], |l| {
+        [
+            l.torque_pct[0] * design / 100.0,
+            l.torque_pct[1] * design / 100.0,
+        ]
+    });
+    let operating_in = |draws: u32, torque: [f64; 2]| RandomConfig {
         draws,
         speed_rpm: Some([1440.0, 1560.0]),
-        torque_nm: Some([400.0, 600.0]),
+        torque_nm: Some(torque),
         noise_m_per_s2: Some([0.02, 0.08]),
         ..RandomConfig::default()
     };
+    let operating = |draws: u32| operating_in(draws, fleet_torque);
     let kinds = |k: &str| Some(vec![k.to_string()]);
     let set = |class, name, seed, random| Set {
         class,
@@ -123,6 +143,65 @@ pub fn detection_study(
         random,
     };
     let fleet = set("fleet", "fleet", 10_000, operating(fleet_logs));
+    let settings = ExtractSettings::windows_of(STUDY_WINDOW_S);
+    let mut warnings = Warnings::default();
+    let mut skipped = Vec::new();
+    let mut run_set = |s: &Set| -> Result<Extracted, DetectionError> {
+        let file = SweepFile {
+            name: format!("detection-{}", s.name),
+            base: at.clone(),
+            seed: s.seed,
+            duration_s: Some(STUDY_DURATION_S),
+            relief_length_mm: s.relief_length_mm,
+            relief_order: None,
+            grid: Default::default(),
+            random: Some(s.random.clone()),
+        };
+        let plan = file.into_plan(&loaded.path, loaded.clone())?;
+        let names: Vec<String> = (0..plan.points.len())
+            .map(|i| format!("{}/log-{i:04}", s.name))
+            .collect();
+        let (results, _) = run_points(&plan, progress, |i, request| {
+            Ok(simulate_features(request.clone(), &names[i], &settings))
+        });
+        let mut kept = Vec::new();
+        let mut outcomes = Vec::new();
+        for (name, r) in names.iter().zip(results) {
+            match r {
+                Ok(Ok((features, outcome))) => {
+                    warnings.add(&loaded.gear.spec.name, &outcome.warnings);
+                    kept.push(name.clone());
+                    outcomes.push(Ok(features));
+                }
+                Ok(Err(SimulateOrExtract::Extract(e))) => {
+                    kept.push(name.clone());
+                    outcomes.push(Err(e));
+                }
+                Ok(Err(e)) => skipped.push(format!("{name}: {}", one_line(&e))),
+                Err(e) => skipped.push(format!("{name}: {e}")),
+            }
+        }
+        Ok(Extracted::gather(&kept, outcomes))
+    };
+    let fleet_runs = run_set(&fleet)?;
+    if let Some((file, reason)) = fleet_runs.failed.first() {
+        return Err(DetectionError::Fleet {
+            file: file.clone(),
+            reason: reason.clone(),
+        });
+    }
+    // The test runs' torques: the fleet's range, or the range the fleet covers.
+    let test_torque = match loads {
+        None => fleet_torque,
+        Some(_) => {
+            let t: Vec<f64> = fleet_runs.rows.iter().filter_map(|r| r.load_nm).collect();
+            [
+                t.iter().copied().fold(f64::INFINITY, f64::min),
+                t.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ]
+        }
+    };
+    let operating = |draws: u32| operating_in(draws, test_torque);
     let sets = vec![
         set("healthy", "healthy", 20_000, operating(n(100.0))),
         set(
@@ -188,58 +267,14 @@ pub fn detection_study(
             )
         },
     ];
-    let settings = ExtractSettings::windows_of(STUDY_WINDOW_S);
-    let mut warnings = Warnings::default();
-    let mut skipped = Vec::new();
-    let mut run_set = |s: &Set| -> Result<Extracted, DetectionError> {
-        let file = SweepFile {
-            name: format!("detection-{}", s.name),
-            base: at.clone(),
-            seed: s.seed,
-            duration_s: Some(STUDY_DURATION_S),
-            relief_length_mm: s.relief_length_mm,
-            relief_order: None,
-            grid: Default::default(),
-            random: Some(s.random.clone()),
-        };
-        let plan = file.into_plan(&loaded.path, loaded.clone())?;
-        let names: Vec<String> = (0..plan.points.len())
-            .map(|i| format!("{}/log-{i:04}", s.name))
-            .collect();
-        let (results, _) = run_points(&plan, progress, |i, request| {
-            Ok(simulate_features(request.clone(), &names[i], &settings))
-        });
-        let mut kept = Vec::new();
-        let mut outcomes = Vec::new();
-        for (name, r) in names.iter().zip(results) {
-            match r {
-                Ok(Ok((features, outcome))) => {
-                    warnings.add(&loaded.gear.spec.name, &outcome.warnings);
-                    kept.push(name.clone());
-                    outcomes.push(Ok(features));
-                }
-                Ok(Err(SimulateOrExtract::Extract(e))) => {
-                    kept.push(name.clone());
-                    outcomes.push(Err(e));
-                }
-                Ok(Err(e)) => skipped.push(format!("{name}: {}", one_line(&e))),
-                Err(e) => skipped.push(format!("{name}: {e}")),
-            }
-        }
-        Ok(Extracted::gather(&kept, outcomes))
-    };
-    let fleet_runs = run_set(&fleet)?;
-    if let Some((file, reason)) = fleet_runs.failed.first() {
-        return Err(DetectionError::Fleet {
-            file: file.clone(),
-            reason: reason.clone(),
-        });
-    }
     let fleet_count = fleet_runs.files.len();
     let baseline = Baseline::build(
         &FeatureSet::from_rows(&fleet_runs.rows),
         BaselineKind::DataDriven,
-        BaselineOptions::default(),
+        BaselineOptions {
+            condition_on_load: loads.is_some_and(|l| l.condition_on_load),
+            ..BaselineOptions::default()
+        },
         None,
         vec!["detection study fleet".into()],
     )?;

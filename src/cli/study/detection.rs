@@ -11,7 +11,7 @@ use serde_json::json;
 
 use crate::flags::{Finding, Level};
 use crate::io::scenario::load_scenario;
-use crate::pipeline::detection::detection_study;
+use crate::pipeline::detection::{LoadSpread, detection_study};
 
 use super::super::common::progress_bar;
 use super::super::{CliResult, print_json, say_warnings};
@@ -40,7 +40,13 @@ const FINDINGS: &[Finding] = &[
 
 /// Runs the study with a fleet of `fleet_logs` healthy runs; `scale` multiplies the number of
 /// test runs (1: 100 healthy, 40 deep cracks).
-pub(crate) fn run(scenario: &Path, scale: f64, fleet_logs: u32, json_out: bool) -> CliResult<i32> {
+pub(crate) fn run(
+    scenario: &Path,
+    scale: f64,
+    fleet_logs: u32,
+    loads: Option<LoadSpread>,
+    json_out: bool,
+) -> CliResult<i32> {
     if fleet_logs < 2 {
         bail!("--fleet-logs {fleet_logs}: the baseline fleet needs at least 2 logs");
     }
@@ -49,7 +55,7 @@ pub(crate) fn run(scenario: &Path, scale: f64, fleet_logs: u32, json_out: bool) 
     }
     let loaded = load_scenario(scenario)?;
     let bar = progress_bar(0, "{pos} runs {elapsed}", json_out);
-    let study = detection_study(&loaded, scale, fleet_logs, &|| bar.inc(1));
+    let study = detection_study(&loaded, scale, fleet_logs, loads, &|| bar.inc(1));
     bar.finish_and_clear();
     let study = study?;
     for s in &study.skipped {

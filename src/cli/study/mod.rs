@@ -5,6 +5,7 @@ mod detection;
 
 use std::path::PathBuf;
 
+use anyhow::bail;
 use serde_json::json;
 
 use crate::geometry::{PairGeometry, nominal_contact_ratio};
@@ -12,16 +13,17 @@ use crate::io::config::{LoadedGear, load_gear_file};
 use crate::io::scenario::{
     DynamicsConfig, IntegratorSettings, OperatingConfig, RunRequest, ScenarioFile, SignalConfig,
 };
+use crate::pipeline::detection::LoadSpread;
 use crate::pipeline::simulate::build_simulator;
 use crate::stiffness::{MeshModel, Quadrature, iso6336};
 
-use super::common::DEFAULT_LINE_LOAD_N_PER_M;
+use super::common::{Condition, DEFAULT_LINE_LOAD_N_PER_M};
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm study`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --scale 0.5 --json"
+    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --scale 0.5 --json\n  gearcm study detection --load-pct 20 100 --condition load"
 )]
 pub struct Args {
     /// Which study.
@@ -46,6 +48,13 @@ pub struct Args {
     /// `detection`: healthy logs the baseline is built from.
     #[arg(long, default_value_t = 32)]
     pub fleet_logs: u32,
+    /// `detection`: draw the fleet's pinion torques over LO..HI percent of the scenario's (and
+    /// the test logs' over the range the fleet covers) instead of 400..600 N m.
+    #[arg(long, num_args = 2, value_names = ["LO", "HI"])]
+    pub load_pct: Option<Vec<f64>>,
+    /// `detection`: the baseline's `--condition` (with --load-pct).
+    #[arg(long, value_enum, default_value_t = Condition::None, requires = "load_pct")]
+    pub condition: Condition,
 }
 
 /// Available studies.
@@ -181,7 +190,19 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         Study::Iso => return iso_panel(args, json_out),
         Study::Dynamics => return dynamics_table(args, json_out),
         Study::Detection => {
-            return detection::run(&args.scenario, args.scale, args.fleet_logs, json_out);
+            let loads = match args.load_pct.as_deref() {
+                None => None,
+                Some(&[lo, hi]) if lo.is_finite() && lo > 0.0 && hi > lo && hi <= 200.0 => {
+                    Some(LoadSpread {
+                        torque_pct: [lo, hi],
+                        condition_on_load: args.condition == Condition::Load,
+                    })
+                }
+                Some(v) => bail!(
+                    "--load-pct {v:?}: give LO HI with 0 < LO < HI <= 200 (percent of the scenario's torque)"
+                ),
+            };
+            return detection::run(&args.scenario, args.scale, args.fleet_logs, loads, json_out);
         }
         Study::Shift => {}
     }
