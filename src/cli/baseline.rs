@@ -15,8 +15,11 @@ use crate::pipeline::Warnings;
 use crate::pipeline::baseline::{ModelRuns, model_baseline};
 use crate::pipeline::calibrate::calibrate;
 use crate::pipeline::compare::read_table;
+use crate::pipeline::windows::MAX_WINDOW_S;
 
-use super::common::{Condition, OperatingArgs, identity, operating, progress_bar};
+use super::common::{
+    Condition, OperatingArgs, identity, operating, progress_bar, refuse_out_among,
+};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm baseline`.
@@ -90,6 +93,11 @@ pub struct Args {
 
 /// Runs `gearcm baseline`.
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
+    let mut inputs = args.tables.clone();
+    inputs.extend(args.gear.clone());
+    inputs.extend(args.scenario.clone());
+    inputs.extend(args.operating.manifest.clone());
+    refuse_out_among(&args.out, &inputs)?;
     let options = BaselineOptions {
         speed_bin_rel_width: args.speed_bin_pct / 100.0,
         load_bin_width_nm: args.load_bin_nm,
@@ -121,9 +129,9 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
                 bail!("{name} {v}: the spread must be a percentage from 0 to 50");
             }
         }
-        if !(args.window_s.is_finite() && args.window_s > 0.0) {
+        if !(args.window_s.is_finite() && args.window_s > 0.0 && args.window_s <= MAX_WINDOW_S) {
             bail!(
-                "--window-s {}: the window length must be a finite positive number of seconds",
+                "--window-s {}: the window length must be a finite positive number of seconds, at most {MAX_WINDOW_S}",
                 args.window_s
             );
         }

@@ -20,7 +20,7 @@ use crate::io::mcap::{LogReader, McapError, TOPIC_TACHO, VIBRATION_TOPIC_PREFIX}
 
 use super::source::LogSource;
 use super::tacho::pulse_times;
-use super::windows::ChannelWindows;
+use super::windows::{ChannelWindows, plausible_sample_rate};
 use super::{Progress, one_line};
 
 /// Rows of a CSV log read at a time.
@@ -92,6 +92,44 @@ pub enum ExtractError {
         sample_rate_hz: f64,
         /// Samples it gives.
         samples: usize,
+    },
+    /// The window holds more samples than a window may.
+    #[error(
+        "{file}: channel `{channel}`: --window-s {window_s} at sample_rate_hz = {sample_rate_hz} gives {samples:.0} samples; a window holds at most {max}: give a shorter --window-s",
+        max = super::windows::MAX_WINDOW_SAMPLES
+    )]
+    WindowTooLong {
+        /// The log.
+        file: String,
+        /// The channel.
+        channel: String,
+        /// Window length (s).
+        window_s: f64,
+        /// The channel's rate (Hz).
+        sample_rate_hz: f64,
+        /// Samples it would give.
+        samples: f64,
+    },
+    /// The channel's sample rate is not finite, not positive or implausibly high.
+    #[error(
+        "{file}: channel `{channel}`: sample_rate_hz = {sample_rate_hz}: expected a finite rate above 0 and at most {max} Hz",
+        max = super::windows::MAX_SAMPLE_RATE_HZ
+    )]
+    SampleRate {
+        /// The log.
+        file: String,
+        /// The channel.
+        channel: String,
+        /// The rate the file gives (Hz).
+        sample_rate_hz: f64,
+    },
+    /// The input is not a regular file (a FIFO, a device, a folder): reading it could block.
+    #[error("{file}: not a regular file ({kind}): give a file")]
+    NotRegular {
+        /// The input.
+        file: String,
+        /// What it is.
+        kind: String,
     },
     /// The channel's extractor cannot be built.
     #[error("{file}: channel `{channel}`")]
@@ -280,6 +318,12 @@ pub fn extract_files(
 
 /// The features of one log file (CSV by its name, else MCAP).
 pub fn extract_file(path: &Path, settings: &ExtractSettings) -> Result<LogFeatures, ExtractError> {
+    if let Some(kind) = crate::io::regular::not_regular(path) {
+        return Err(ExtractError::NotRegular {
+            file: path.display().to_string(),
+            kind,
+        });
+    }
     if is_csv_path(path) {
         extract_csv(path, settings)
     } else {
@@ -495,6 +539,14 @@ pub fn extract_log<S: LogSource>(
             None
         }
         (None, Some(t)) => {
+            let sample_rate_hz = log.channels()[t].sample_rate_hz;
+            if !plausible_sample_rate(sample_rate_hz) {
+                return Err(ExtractError::SampleRate {
+                    file,
+                    channel: TOPIC_TACHO.to_string(),
+                    sample_rate_hz,
+                });
+            }
             let p = pulse_times(log, t).map_err(|source| ExtractError::Tacho {
                 file: file.clone(),
                 source: Box::new(source),

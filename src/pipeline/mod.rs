@@ -25,6 +25,8 @@ pub mod extract;
 pub mod flag_table;
 pub mod generate;
 pub mod labels;
+mod log_thread;
+pub mod output_lock;
 pub mod recording;
 pub mod report;
 pub mod simulate;

@@ -1,6 +1,7 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
 
 mod baseline_flags;
+mod bounds;
 mod cli;
 mod cli_layout;
 mod closed_pipe;
@@ -20,6 +21,7 @@ mod identity;
 mod in_memory;
 mod installed;
 mod mcap_io;
+mod no_loss;
 mod operating;
 mod report;
 mod report_browser;
