@@ -1,5 +1,8 @@
 //! Integration tests of gearcm, built as one test binary (one module per stage).
 
+mod bad_baseline;
+mod bad_csv;
+mod bad_mcap;
 mod baseline_flags;
 mod bounds;
 mod cli;
@@ -15,6 +18,7 @@ mod feature_row;
 mod features;
 mod features_cli;
 mod features_crack;
+mod fuzz;
 mod geometry;
 mod gfd_load;
 mod identity;
@@ -30,6 +34,7 @@ mod simulate;
 mod stiffness;
 mod support;
 mod sweep_faults;
+mod threads;
 mod tolerance;
 mod validation_docs;
 mod warnings_once;
