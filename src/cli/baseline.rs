@@ -18,7 +18,9 @@ use crate::pipeline::compare::read_table;
 use crate::pipeline::inputs::unique_inputs;
 use crate::pipeline::windows::MAX_WINDOW_S;
 
-use super::common::{OperatingArgs, identity, operating, progress_bar, refuse_out_among};
+use super::common::{
+    Condition, OperatingArgs, identity, operating, progress_bar, refuse_out_among,
+};
 use super::{CliResult, print_json, say_warnings};
 
 /// Arguments of `gearcm baseline`.
@@ -88,15 +90,6 @@ pub struct Args {
     /// The operating point of each feature table (the load of its windows).
     #[command(flatten)]
     pub operating: OperatingArgs,
-}
-
-/// `--condition` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Condition {
-    /// Pool every load of a bin.
-    None,
-    /// Follow the load.
-    Load,
 }
 
 /// Runs `gearcm baseline`.
