@@ -172,10 +172,10 @@ impl TransferPath {
     /// term unchanged, so the first section's output is the start of the sum.)
     pub fn process_block(&mut self, force_n: &[f64], accel_m_per_s2: &mut Vec<f64>) {
         accel_m_per_s2.clear();
-        let Some((first, rest)) = self.sections.split_first_mut() else {
-            accel_m_per_s2.resize(force_n.len(), -0.0);
-            return;
-        };
+        let (first, rest) = self
+            .sections
+            .split_first_mut()
+            .expect("a path has at least one mode (checked by TransferPath::new)");
         accel_m_per_s2.extend(force_n.iter().map(|&x| first.process(x)));
         for section in rest {
             for (y, &x) in accel_m_per_s2.iter_mut().zip(force_n) {

@@ -34,3 +34,9 @@ pub mod detection {}
 
 #[doc = include_str!("gfd.md")]
 pub mod gfd {}
+
+#[doc = include_str!("gfd_load.md")]
+pub mod gfd_load {}
+
+#[doc = include_str!("fuzz.md")]
+pub mod fuzz {}

@@ -1,14 +1,14 @@
 //! GFD leave-one-load-out with a baseline that follows the load: for each of the four loads,
 //! a baseline from the three other healthy files (`--condition load`, loads from the shipped
 //! manifest `datasets/gfd/manifest.csv`), then the held-out healthy file and the broken file
-//! at that load. These are the commands of the README's GFD figures ("How far to trust it").
+//! at that load. These are the commands of the chapter `gearcm::validation::gfd_load`.
 //!
 //! Asserted: at the extrapolated loads (0 and 90 %, outside the other three) both files are
 //! `outside_baseline_range` on every channel, never `ok` and never a deviation; at the
 //! interpolated loads (30 and 60 %) both are judged, the broken file is flagged and scores above
-//! the healthy one, and so does its channel `a1` (the README's table: a1 AUC 1.0 over the two
+//! the healthy one, and so does its channel `a1` (the chapter's table: a1 AUC 1.0 over the two
 //! loads). The healthy files are not asserted `ok`: at the fixed alert level 4 they are flagged
-//! too (scores 4.12 and 4.04), which the README says.
+//! too (scores 4.12 and 4.04), which the chapter says.
 //!
 //! Runs when `GEARCM_GFD_DIR` names the folder of the eight GFD `*.csv.gz` files (the NREL/OpenEI
 //! "Gearbox Fault Diagnosis Data" set, also on Kaggle); in CI an unset variable or a folder
