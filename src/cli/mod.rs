@@ -2,8 +2,8 @@
 //!
 //! Exit codes: 0 ok, 1 `compare` found a flag at or above `--fail-on`, 2 an error (a one-line
 //! reason on stderr naming the file and the value), 130 and 143 stopped by SIGINT and SIGTERM
-//! (the temporaries removed, see [`signals`]). With `--json` a command prints exactly one
-//! JSON object on stdout; logs and progress go to stderr. Commands print through [`output`]
+//! (the temporaries removed, see `signals`). With `--json` a command prints exactly one
+//! JSON object on stdout; logs and progress go to stderr. Commands print through `output`
 //! (`outln!`, `errln!`), so a reader that closes the pipe early ends the output quietly.
 
 #[macro_use]

@@ -43,7 +43,7 @@ pub struct GearSpec {
     pub lead: Option<LeadCrowning>,
 }
 
-/// A spur gear pair as specified (SI). Build the derived geometry with [`PairGeometry::new`].
+/// A spur gear pair as specified (SI). Build the derived geometry with [`PairGeometry::new`](super::PairGeometry::new).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PairSpec {
     /// Human-readable name.

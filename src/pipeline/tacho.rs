@@ -38,14 +38,14 @@ const TWO_POW_52: f64 = 4_503_599_627_370_496.0;
 
 /// The tachometer pulse train of a block: high while the pinion's marker (angle 0 mod 2 pi)
 /// is within the first [`TACHO_DUTY`] of a revolution, i.e. while the fraction of a turn
-/// [`turn_fraction`]`(angle / 2 pi) < TACHO_DUTY`.
+/// `turn_fraction(angle / 2 pi) < TACHO_DUTY`.
 ///
 /// When every angle lies in `0 <= angle < 2^52` rad (as in any run), so that every turn count
 /// `x = angle / 2 pi` lies in `0 <= x < 2^52`, the fraction is taken without integer conversion
 /// or branch, so that the loop vectorises: `n = (x + 2^52) - 2^52` is `x` rounded to the nearest
 /// integer (exact: the spacing of `f64` in `[2^52, 2^53)` is 1), `floor(x) = n - 1` if `n > x`
-/// else `n`, and `x - floor(x)` is exact, the same value as [`turn_fraction`]. Otherwise the
-/// block is done with [`turn_fraction`].
+/// else `n`, and `x - floor(x)` is exact, the same value as `turn_fraction`. Otherwise the
+/// block is done with `turn_fraction`.
 pub fn tacho_train(pinion_angle_rad: &[f64], out: &mut Vec<f64>) {
     let level = |fraction: f64| {
         if fraction < TACHO_DUTY {
