@@ -12,7 +12,8 @@
 //! GEARCM_BLESS_DOCS=1 GEARCM_GFD_DIR=/path/to/gfd cargo test --test integration -- validation_docs:: detection_study
 //! ```
 //!
-//! and say in the commit message what moved and why.
+//! and say in the commit message what moved and why. Chapters without such blocks (`helical`,
+//! `scale_out`) name the tests that assert their figures and the scripts that measured them.
 //!
 //! "Seed 000" is the paper the model starts from: an analytical study of profile-shifted
 //! ("cylindrical") spur gears with a potential-energy mesh stiffness (Hertz, bending, shear,
@@ -40,6 +41,12 @@ pub mod gfd_load {}
 
 #[doc = include_str!("manufacturing.md")]
 pub mod manufacturing {}
+
+#[doc = include_str!("helical.md")]
+pub mod helical {}
+
+#[doc = include_str!("scale_out.md")]
+pub mod scale_out {}
 
 #[doc = include_str!("fuzz.md")]
 pub mod fuzz {}
