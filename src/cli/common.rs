@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::baseline::{Baseline, GearIdentity};
 use crate::features::{OperatingPoint, OperatingPoints};
+use crate::geometry::Member;
 use crate::io::config::load_gear_file;
 use crate::io::csv_log::is_csv_path;
 use crate::io::manifest::read_manifest;
@@ -171,3 +172,21 @@ pub(crate) fn progress_bar(len: usize, template: &str, quiet: bool) -> ProgressB
 }
 
 pub(crate) use crate::pipeline::compare::verdict_json;
+
+/// A gear of the pair on the command line.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum MemberArg {
+    /// The pinion.
+    Pinion,
+    /// The gear.
+    Gear,
+}
+
+impl From<MemberArg> for Member {
+    fn from(m: MemberArg) -> Member {
+        match m {
+            MemberArg::Pinion => Member::Pinion,
+            MemberArg::Gear => Member::Gear,
+        }
+    }
+}

@@ -12,6 +12,7 @@ use crate::geometry::{Member, PairGeometry, deg_from_rad};
 use crate::io::config::load_gear_file;
 use crate::units::{m_from_um, mm_from_m, rad_from_deg, um_from_m};
 
+use super::common::MemberArg;
 use super::{CliResult, print_json};
 
 /// Arguments of `gearcm design`.
@@ -103,24 +104,6 @@ pub struct ReliefArgs {
     /// Thermal deformation correction factor; default 0.75 (seed 001 §3.1).
     #[arg(long, default_value_t = 0.75)]
     pub correction: f64,
-}
-
-/// A gear of the pair on the command line.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum MemberArg {
-    /// The pinion.
-    Pinion,
-    /// The gear.
-    Gear,
-}
-
-impl From<MemberArg> for Member {
-    fn from(m: MemberArg) -> Member {
-        match m {
-            MemberArg::Pinion => Member::Pinion,
-            MemberArg::Gear => Member::Gear,
-        }
-    }
 }
 
 fn load(path: &Path) -> CliResult<PairGeometry> {

@@ -5,13 +5,13 @@ use std::path::PathBuf;
 use anyhow::Context;
 use serde_json::json;
 
-use crate::geometry::{Member, deg_from_rad};
+use crate::geometry::deg_from_rad;
 use crate::io::config::load_gear_file;
 use crate::pipeline::stiffness::{StiffnessOptions, mesh_stiffness};
 
 mod sliced;
 
-use super::common::refuse_out_among;
+use super::common::{MemberArg, refuse_out_among};
 use super::{CliResult, print_json};
 use crate::units::mm_from_m;
 
@@ -60,24 +60,6 @@ pub struct Args {
     /// peak Hertzian pressure.
     #[arg(long)]
     pub load_map: Option<PathBuf>,
-}
-
-/// A gear of the pair on the command line.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum MemberArg {
-    /// The pinion.
-    Pinion,
-    /// The gear.
-    Gear,
-}
-
-impl From<MemberArg> for Member {
-    fn from(m: MemberArg) -> Member {
-        match m {
-            MemberArg::Pinion => Member::Pinion,
-            MemberArg::Gear => Member::Gear,
-        }
-    }
 }
 
 pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {

@@ -495,20 +495,7 @@ impl MeshModel {
         periods: usize,
         load_n: f64,
     ) -> Result<MeshCurve, StiffnessError> {
-        if !(2..=1_000_000).contains(&positions_per_period) {
-            return Err(StiffnessError::OutOfRange {
-                name: "positions",
-                value: positions_per_period as f64,
-                expected: "expected 2..1000000 positions per mesh period".into(),
-            });
-        }
-        if !(load_n > 0.0 && load_n.is_finite()) {
-            return Err(StiffnessError::OutOfRange {
-                name: "load_n",
-                value: load_n,
-                expected: "expected a positive load (give a positive --torque-nm)".into(),
-            });
-        }
+        check_curve_request(positions_per_period, load_n)?;
         let geo = &self.geometry;
         let period_rad = geo.base_pitch_m / geo.pinion.base_radius_m;
         let total = positions_per_period * periods;
@@ -524,4 +511,27 @@ impl MeshModel {
             mesh_periods: periods,
         })
     }
+}
+
+/// The checks every stiffness curve makes on its request: 2..=1,000,000 positions per mesh
+/// period and a positive, finite load (N).
+pub(crate) fn check_curve_request(
+    positions_per_period: usize,
+    load_n: f64,
+) -> Result<(), StiffnessError> {
+    if !(2..=1_000_000).contains(&positions_per_period) {
+        return Err(StiffnessError::OutOfRange {
+            name: "positions",
+            value: positions_per_period as f64,
+            expected: "expected 2..1000000 positions per mesh period".into(),
+        });
+    }
+    if !(load_n > 0.0 && load_n.is_finite()) {
+        return Err(StiffnessError::OutOfRange {
+            name: "load_n",
+            value: load_n,
+            expected: "expected a positive load (give a positive --torque-nm)".into(),
+        });
+    }
+    Ok(())
 }

@@ -47,7 +47,7 @@
 use crate::geometry::{HelixGeometry, Member, PairGeometry};
 
 use super::StiffnessError;
-use super::mesh::MeshModel;
+use super::mesh::{MeshModel, check_curve_request};
 use super::slices::{HelixFace, SliceSet, Spring, share_load};
 use super::tooth::Quadrature;
 
@@ -681,20 +681,7 @@ impl SlicedMesh {
         periods: usize,
         load_n: f64,
     ) -> Result<SlicedCurve, StiffnessError> {
-        if !(2..=1_000_000).contains(&positions_per_period) {
-            return Err(StiffnessError::OutOfRange {
-                name: "positions",
-                value: positions_per_period as f64,
-                expected: "expected 2..1000000 positions per mesh period".into(),
-            });
-        }
-        if !(load_n > 0.0 && load_n.is_finite()) {
-            return Err(StiffnessError::OutOfRange {
-                name: "load_n",
-                value: load_n,
-                expected: "expected a positive load (give a positive --torque-nm)".into(),
-            });
-        }
+        check_curve_request(positions_per_period, load_n)?;
         let geo = self.model.geometry();
         let period_rad = geo.base_pitch_m / geo.pinion.base_radius_m;
         let mut scratch = Scratch::default();
