@@ -2,7 +2,7 @@
 //! contact of a pair (seed 001 §2.1, §2.3), in its transverse section.
 //!
 //! Roll coordinate `s` from the pinion's base tangent point (see
-//! [`PairGeometry`](crate::geometry::PairGeometry)); the radii of curvature of the flanks at
+//! [`PairGeometry`]); the radii of curvature of the flanks at
 //! the contact point are `rho1 = s` and `rho2 = g - s` (external) or `g + s` (internal ring,
 //! concave), `g = a_w sin a_wt`. With the ratio `u = z2 / z1` and the pinion speed `w1`:
 //!
