@@ -26,11 +26,27 @@
 //!   than FM4: `energy_ratio` deviates by more than [`MODIFICATION_RATIO`] times the largest
 //!   local-fault deviation, or the local indicators stay below the alert level.
 //!
+//! * **Without tooth counts** (measured logs whose features are in orders of a detected shaft
+//!   line, or of a given shaft speed; the baseline's [`ChannelBasis::teeth`] is `None`), the mesh
+//!   and gear-shaft columns are null and neither gear can be named. The verdict then says what
+//!   moved (the indicators, their direction and size against the baseline at the window's
+//!   operating point) and whether the pattern is **once per revolution** of that shaft or
+//!   **broadband**. The synchronous average keeps what repeats every revolution and averages the
+//!   rest down (by the square root of the revolutions averaged), so a local fault on something
+//!   turning with the shaft (a gear tooth, a bearing race) moves its kurtosis indicators `FM4`,
+//!   `NA4`, `NA4*`, `M6A` (or the envelope line at its first order) beyond the alert level and
+//!   further than it moves the raw signal's RMS, crest factor and kurtosis: once per revolution.
+//!   A broadband change (load path, lubrication, distributed wear, sensor mounting) moves the raw
+//!   signal's indicators at least as far. (Without tooth counts the mesh harmonics stay in the
+//!   difference signal, so added noise also moves `FM4`: a sinusoid's kurtosis of 1.5 drifts
+//!   toward the Gaussian 3. Hence the comparison, not a level alone.) The modification rule above
+//!   needs the mesh harmonics, so it is never applied without tooth counts.
+//!
 //! Confidence figures are not given: the study reports the confusion table of these rules.
 
 use super::compare::{ChannelVerdict, Deviation, LogVerdict};
 use super::{CompareOptions, Level};
-use crate::baseline::Baseline;
+use crate::baseline::{Baseline, ChannelBasis};
 use crate::features::{WindowFeatureNames, WindowFeatures};
 
 /// Energy-ratio deviation over the largest local-fault deviation above which a pattern is read
@@ -71,6 +87,11 @@ pub enum Finding {
     Unanalysed,
     /// The log's operating point lies outside the range the baseline covers.
     OutsideBaselineRange,
+    /// Without tooth counts: a once-per-revolution event on the shaft the features are ordered
+    /// by (a local fault on a gear or bearing turning with it; which gear is not known).
+    OncePerRevolution,
+    /// Without tooth counts: a broadband change without a once-per-revolution event.
+    BroadbandDeviation,
 }
 
 impl Finding {
@@ -86,6 +107,8 @@ impl Finding {
             Finding::Unclassified => "unclassified_deviation",
             Finding::Unanalysed => "unanalysed",
             Finding::OutsideBaselineRange => "outside_baseline_range",
+            Finding::OncePerRevolution => "once_per_revolution",
+            Finding::BroadbandDeviation => "broadband_deviation",
         }
     }
 }
@@ -255,6 +278,15 @@ pub fn diagnose_channel(
             evidence,
         };
     }
+    let no_teeth = baseline
+        .basis
+        .channels
+        .iter()
+        .find(|b| b.channel == c.channel)
+        .is_some_and(|b: &ChannelBasis| b.teeth.is_none());
+    if no_teeth {
+        return diagnose_without_teeth(c, kind, alert, evidence);
+    }
     let local_p = pos(max_of(t, LOCAL_PINION));
     let local_g = pos(max_of(t, LOCAL_GEAR));
     let side_p = pos(max_of(t, SIDEBANDS_PINION));
@@ -374,6 +406,69 @@ pub fn diagnose_channel(
             "A deviation that matches neither a local tooth fault nor a modification deviation. Channel `{}`: {level}, score {} against the {kind} baseline.",
             c.channel,
             num(c.score)
+        ),
+        evidence,
+    }
+}
+
+/// The diagnosis of a flagged channel whose features have no tooth counts (see the module
+/// documentation): once per revolution of the shaft the features are ordered by, or broadband.
+fn diagnose_without_teeth(
+    c: &ChannelVerdict,
+    kind: &str,
+    alert: f64,
+    mut evidence: Vec<String>,
+) -> Diagnosis {
+    let t = &c.typical;
+    let local = pos(max_of(t, LOCAL_PINION));
+    let env = pos(max_of(t, &[N.envelope_amplitude_o1]));
+    let broadband = max_abs_of(t, &[N.rms, N.crest_factor, N.kurtosis, N.fm0]);
+    let mut speeds: Vec<f64> = c.windows.iter().filter_map(|w| w.shaft_hz).collect();
+    speeds.sort_by(f64::total_cmp);
+    let shaft = speeds
+        .get(speeds.len() / 2)
+        .map_or("the shaft".to_string(), |f| {
+            format!("the {} Hz shaft", num(*f))
+        });
+    let level = c.status.name();
+    let score = num(c.score);
+    let channel = &c.channel;
+    let synchronous = local.max(env);
+    if synchronous >= alert && !(synchronous < broadband) {
+        evidence.insert(
+            0,
+            format!(
+                "the synchronous average of {shaft} carries a once-per-revolution event: its local-fault indicators ({}) reach z = {local:+.1}, the envelope line at its first order z = {env:+.1}, further than the raw signal's RMS, crest factor and kurtosis (|z| up to {})",
+                LOCAL_PINION.join(", "),
+                num(broadband)
+            ),
+        );
+        return Diagnosis {
+            finding: Finding::OncePerRevolution,
+            gear: None,
+            text: format!(
+                "Consistent with a local fault on something that turns with {shaft} (a gear tooth or a bearing race): a once-per-revolution event. Without tooth counts the gear cannot be named: compute the features with `--gear` (the pair's gear file) for a gear-level diagnosis. Channel `{channel}`: {level}, score {score} against the {kind} baseline."
+            ),
+            evidence,
+        };
+    }
+    evidence.insert(
+        0,
+        format!(
+            "RMS, crest factor, kurtosis or FM0 of the raw signal deviate up to |z| = {}, while the once-per-revolution indicators of the synchronous average of {shaft} {} (up to z = {synchronous:+.1})",
+            num(broadband),
+            if synchronous < alert {
+                "stay below the alert level"
+            } else {
+                "move less far"
+            }
+        ),
+    );
+    Diagnosis {
+        finding: Finding::BroadbandDeviation,
+        gear: None,
+        text: format!(
+            "A broadband change without a once-per-revolution event: consistent with a change of load path, lubrication, distributed wear or sensor mounting rather than a local fault on {shaft}. Without tooth counts the mesh cannot be examined. Channel `{channel}`: {level}, score {score} against the {kind} baseline."
         ),
         evidence,
     }

@@ -31,6 +31,7 @@ mod lake_readers;
 mod manufacturing;
 mod mcap_io;
 mod no_loss;
+mod no_teeth;
 mod operating;
 mod report;
 mod report_browser;
