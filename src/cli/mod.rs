@@ -18,6 +18,8 @@ mod design;
 mod features;
 mod generate;
 mod merge;
+mod modes;
+mod phasing;
 mod report;
 mod shard;
 mod signals;
@@ -52,7 +54,9 @@ gearcm compare run.mcap --baseline baseline.json --out flags.parquet --fail-on d
 gearcm report run.mcap --baseline baseline.json --out report.html\n  \
 gearcm demo\n  \
 gearcm datasets export my-datasets\n  \
-gearcm design slip --gear datasets/gears/seed001-sun-planet.toml"
+gearcm design slip --gear datasets/gears/seed001-sun-planet.toml\n  \
+gearcm modes --system datasets/systems/seed001-star-modal.toml\n  \
+gearcm phasing --system datasets/systems/seed001-star.toml"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -97,6 +101,10 @@ enum Command {
     /// Design calculators of seed 001 on a gear file: specific sliding and heat flux,
     /// modification amounts.
     Design(design::Args),
+    /// Natural frequencies and mode families of a gear train (system file).
+    Modes(modes::Args),
+    /// Mesh phases of a train's planets (system file with gear files).
+    Phasing(phasing::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -144,6 +152,8 @@ pub fn main() -> ExitCode {
         Command::Demo(args) => demo::run(args, cli.json),
         Command::Datasets(args) => datasets::run(args, cli.json),
         Command::Design(args) => design::run(args, cli.json),
+        Command::Modes(args) => modes::run(args, cli.json),
+        Command::Phasing(args) => phasing::run(args, cli.json),
     };
     let code = match result {
         Ok(code) => code,

@@ -101,7 +101,9 @@ mod excitation;
 mod model;
 mod simulator;
 mod stats;
+pub mod system;
 mod te;
+pub mod train;
 
 pub use excitation::{
     ClosureMesh, ConstantMesh, ContactPoint, MAX_CONTACTS, MeshExcitation, MeshState,

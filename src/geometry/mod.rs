@@ -28,6 +28,7 @@ mod involute;
 pub mod iso1328;
 pub mod modification;
 mod pair;
+pub mod planetary;
 pub mod profile;
 mod spec;
 mod validation;

@@ -31,6 +31,7 @@ macro_rules! bundle {
 pub const FILES: &[(&str, &str)] = bundle![
     "gears/fzg-c-16-24.toml",
     "gears/hcr-40-60.toml",
+    "gears/seed001-planet-ring-unmodified.toml",
     "gears/seed001-planet-ring.toml",
     "gears/seed001-sun-planet-table43.toml",
     "gears/seed001-sun-planet-unmodified.toml",
@@ -62,6 +63,10 @@ pub const FILES: &[(&str, &str)] = bundle![
     "sweeps/seed000-random.toml",
     "sweeps/seed000-shift.toml",
     "sweeps/small.toml",
+    "systems/lin-parker-1999.toml",
+    "systems/seed001-star-modal.toml",
+    "systems/seed001-star-unmodified.toml",
+    "systems/seed001-star.toml",
 ];
 
 /// The text of the bundled file `name` (relative to `datasets/`, e.g. `gears/spur-22-133.toml`).

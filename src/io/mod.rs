@@ -19,4 +19,5 @@ pub mod regular;
 pub mod scenario;
 pub mod source;
 pub mod sweep;
+pub mod system;
 pub mod table;

@@ -8,6 +8,7 @@
 //!                                            (write_log to MCAP, or record in memory)
 //! sweep -> points -> logs + labels           io::sweep::load_sweep, generate::generate
 //! gear pair -> stiffness curve               stiffness::mesh_stiffness
+//! system file -> train -> modes, phasing     train::train_modes, train::phasing_json
 //! logs -> windows -> features                extract::extract_files / extract_log (windows, tacho)
 //! features -> baseline                       baseline::model_baseline (simulated in memory)
 //! logs or features + baseline -> verdicts    compare::compare_inputs, compare::verdicts
@@ -39,6 +40,7 @@ pub mod simulate;
 pub mod source;
 pub mod stiffness;
 pub mod tacho;
+pub mod train;
 pub mod warnings;
 pub mod windows;
 

@@ -50,3 +50,6 @@ pub mod scale_out {}
 
 #[doc = include_str!("fuzz.md")]
 pub mod fuzz {}
+
+#[doc = include_str!("star_modes.md")]
+pub mod star_modes {}

@@ -39,6 +39,8 @@ mod shards;
 mod signal;
 mod simulate;
 mod slicing;
+mod star_cli;
+mod star_modes;
 mod stiffness;
 mod support;
 mod sweep_faults;

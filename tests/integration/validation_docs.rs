@@ -131,6 +131,18 @@ fn shift_chapter_is_the_output_of_study_shift() {
 }
 
 #[test]
+fn star_modes_chapter_is_the_output_of_modes_and_phasing() {
+    check_study(
+        "star_modes",
+        "modes --system datasets/systems/lin-parker-1999.toml",
+    );
+    check_study(
+        "star_modes",
+        "phasing --system datasets/systems/seed001-star.toml",
+    );
+}
+
+#[test]
 fn dynamics_chapter_is_the_output_of_study_dynamics() {
     check_study("dynamics", "study dynamics");
 }
