@@ -123,7 +123,7 @@ pub enum PlanetaryError {
 /// Planet counts in 2..=12 that can be equally spaced: those dividing `z_s + z_r`.
 pub fn equally_spaced_counts(sun_teeth: u32, ring_teeth: u32) -> Vec<usize> {
     let sum = sun_teeth + ring_teeth;
-    (2..=12).filter(|&n| sum % n as u32 == 0).collect()
+    (2..=12).filter(|&n| sum.is_multiple_of(n as u32)).collect()
 }
 
 /// Checks that `planets` equally spaced planets assemble and returns their angles from planet
@@ -135,7 +135,7 @@ pub fn equally_spaced(
 ) -> Result<Vec<f64>, PlanetaryError> {
     check_count(planets)?;
     let sum = sun_teeth + ring_teeth;
-    if sum % planets as u32 != 0 {
+    if !sum.is_multiple_of(planets as u32) {
         return Err(PlanetaryError::EqualSpacing {
             planets,
             tooth_sum: sum,

@@ -226,7 +226,7 @@ fn herringbone_star_axial_modes_decouple_at_the_closed_form() {
         }
         let share = z / total;
         assert!(
-            share < 1e-12 || share > 1.0 - 1e-12,
+            !(1e-12..=1.0 - 1e-12).contains(&share),
             "mode {c}: axial share {share}"
         );
     }
