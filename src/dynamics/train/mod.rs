@@ -1,4 +1,4 @@
-//! Planetary gear trains built on the general [`System`](super::system::System): the `star`
+//! Planetary gear trains built on the general [`System`]: the `star`
 //! arrangement (carrier fixed, planets on fixed pins: seed 001's train, 4 (N + 2) DOF) and the
 //! `planetary` one (the carrier a body and the planets' bearings on it: Lin and Parker 1999,
 //! 3 (N + 3) planar DOF).
