@@ -70,7 +70,7 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
         refuse_out_among(map, &[&args.gear])?;
     }
     let loaded = load_gear_file(&args.gear)?;
-    if loaded.spec.helix.is_some() && !loaded.spec.gear.internal {
+    if loaded.spec.helix.is_some() {
         let spec = loaded.spec.with_shifts(args.pinion_shift, args.gear_shift);
         let (pair, warnings) = crate::geometry::PairGeometry::new(spec)
             .with_context(|| format!("{}", args.gear.display()))?;

@@ -422,6 +422,20 @@ impl PairGeometry {
     /// Refuses pairs a stage models only as external spur pairs: `stage` names it in the
     /// message (e.g. "the mesh stiffness").
     pub fn require_external_spur(&self, stage: &str) -> Result<(), GeometryError> {
+        self.require_spur(stage)?;
+        if self.gear.internal {
+            return Err(GeometryError::NotModelled {
+                what: format!(
+                    "gear.internal = true: {stage} is modelled for external pairs only so far; the geometry of internal pairs is (see `gearcm design`)"
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Refuses helical and herringbone pairs in a stage that models spur pairs (external or
+    /// internal) only: `stage` names it in the message.
+    pub fn require_spur(&self, stage: &str) -> Result<(), GeometryError> {
         if let Some(h) = &self.helix {
             return Err(GeometryError::NotModelled {
                 what: format!(
@@ -432,13 +446,6 @@ impl PairGeometry {
                     } else {
                         ""
                     }
-                ),
-            });
-        }
-        if self.gear.internal {
-            return Err(GeometryError::NotModelled {
-                what: format!(
-                    "gear.internal = true: {stage} is modelled for external pairs only so far; the geometry of internal pairs is (see `gearcm design`)"
                 ),
             });
         }

@@ -87,7 +87,7 @@ pub fn mesh_stiffness(
         source,
     };
     let (pair, warnings) = PairGeometry::new(spec).map_err(geometry)?;
-    pair.require_external_spur("the mesh stiffness")
+    pair.require_spur("the spur mesh stiffness")
         .map_err(geometry)?;
     let iso = iso6336::method_b(&pair);
     let model = MeshModel::new(pair, Quadrature::default());

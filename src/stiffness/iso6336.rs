@@ -11,6 +11,9 @@
 //!   `E = 2 E1 E2 / (E1 + E2)`).
 //!
 //! Values are per unit face width: times the face width in mm they give N/um, times 1e6 N/m.
+//!
+//! An internal pair (a ring) takes `z_n2 = infinity` (ISO 6336-1, Method B of the single
+//! stiffness), so its `q'` keeps only the pinion's and the `x2` terms.
 
 use crate::geometry::{PairGeometry, PairSpec};
 use crate::units::{deg_from_rad, mm_from_m, n_per_m_from_n_per_um};
@@ -36,7 +39,7 @@ pub fn method_b(pair: &PairGeometry) -> IsoStiffness {
 /// Method B stiffness from the basic data of a spec and a transverse contact ratio (usable
 /// where the pair geometry itself is invalid, e.g. to tabulate ISO beside an infeasible shift).
 pub fn method_b_for(spec: &PairSpec, contact_ratio: f64) -> IsoStiffness {
-    let (z1, z2) = (spec.pinion.teeth as f64, spec.gear.teeth as f64);
+    let (z1, z2) = (spec.pinion.teeth as f64, virtual_gear_teeth(spec, 1.0));
     method_b_with(spec, contact_ratio, [z1, z2], 1.0, spec.face_width_m)
 }
 
@@ -57,10 +60,25 @@ pub fn method_b_helical(pair: &PairGeometry) -> IsoStiffness {
     method_b_with(
         &pair.spec,
         pair.contact_ratio,
-        [zn(pair.spec.pinion.teeth), zn(pair.spec.gear.teeth)],
+        [
+            zn(pair.spec.pinion.teeth),
+            virtual_gear_teeth(&pair.spec, bb.cos().powi(2) * b.cos()),
+        ],
         b.cos(),
         width,
     )
+}
+
+/// The gear's (virtual) tooth count in `q'`: `z2 / (cos^2 beta_b cos beta)` (`factor` is the
+/// denominator), and infinite for an internal gear, as ISO 6336-1 prescribes for `z_n2` of an
+/// internal gear (the `1/z_n2` terms vanish; the `x2` terms stay, with the ring's shift as the
+/// gear file gives it).
+fn virtual_gear_teeth(spec: &PairSpec, factor: f64) -> f64 {
+    if spec.gear.internal {
+        f64::INFINITY
+    } else {
+        spec.gear.teeth as f64 / factor
+    }
 }
 
 fn method_b_with(

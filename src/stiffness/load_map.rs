@@ -16,7 +16,8 @@
 //!   `p_0 = sqrt(w E* / (pi R))` with the line load `w = F / (w_j / cos beta_b)` on the
 //!   contact-line length of the slice, `1/E* = (1 - nu_1^2)/E_1 + (1 - nu_2^2)/E_2`, and the
 //!   relative radius in the normal section `1/R = (1/rho_1 + 1/rho_2) cos beta_b`
-//!   (`rho_n = rho_t / cos beta_b`, `rho_t` the transverse involute radii `s` and `g - s`).
+//!   (`rho_n = rho_t / cos beta_b`, `rho_t` the transverse involute radii `s` and `g - s`; for a
+//!   ring, whose flank is concave, `1/R = (1/rho_1 - 1/rho_2) cos beta_b` with `rho_2 = g + s`).
 
 use crate::geometry::Member;
 
@@ -104,7 +105,12 @@ pub fn load_map(
                 geo.member_roll(Member::Gear, s),
             );
             let line_load = l.normal_load_n * cos_b / l.width_m;
-            let inv_r = (1.0 / rho1 + 1.0 / rho2) * cos_b;
+            // A ring's flank is concave: the relative curvature is the difference.
+            let inv_r = if geo.is_internal() {
+                (1.0 / rho1 - 1.0 / rho2) * cos_b
+            } else {
+                (1.0 / rho1 + 1.0 / rho2) * cos_b
+            };
             let sign = if s > geo.pitch_point_m {
                 1.0
             } else if s < geo.pitch_point_m {

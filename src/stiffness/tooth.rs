@@ -31,6 +31,11 @@
 //!   the root circle;
 //! * `h_fi = r_f / r_int`, `r_int` the bore radius.
 //!
+//! A ring's tooth (an internal gear, [`ToothProfile::internal`]) is the same cantilever
+//! turned inside out: clamped at its root circle outside, thicker toward the root, loaded at
+//! the load angle `a1 = phi_c + psi_c` (see [`ToothTable::compliance`]); its foundation is
+//! Sainsot's formula with `h_fi` from [`ring_foundation_ratio`].
+//!
 //! Seed 000 writes `cos^2 beta` and `tan^2 phi_1` in this formula; both are the load angle `a1`
 //! in Sainsot's paper, which is the form used here.
 
@@ -158,6 +163,29 @@ pub const SAINSOT: [[f64; 6]; 4] = [
     ],
 ];
 
+/// Lower edge of the range of `h_fi` over which Sainsot's coefficients were fitted.
+pub const SAINSOT_H_FI_MIN: f64 = 1.4;
+/// Upper edge of that range.
+pub const SAINSOT_H_FI_MAX: f64 = 7.0;
+
+/// The `h_fi` gearcm puts into Sainsot's formula for a ring's tooth: the mirror of the external
+/// body's ratio, rim outer radius over root radius `r_o / r_f`, held inside the fitted range
+/// `1.4..7`.
+///
+/// Sainsot, Velex and Duverger (2004) fitted the foundation of a tooth on an annulus held at its
+/// inner circle (the bore), `h_fi = r_f / r_int`; a ring's tooth sits on an annulus held at its
+/// outer circle. gearcm takes the mirror image: the ring's tooth on a rim clamped at `r_o`, with
+/// the clamped circle's ratio to the root circle `r_o / r_f` in the place of `r_f / r_int`. A
+/// thin rim gives a ratio below the fitted range (seed 001's ring: 125 / 113.92 = 1.097); the
+/// fit's edge 1.4 is used then, the thinnest body the fit covers. In Sainsot's fit the foundation
+/// compliance grows with `h_fi` (a clamped circle nearer the root stiffens the root), so the edge
+/// overstates the compliance of a rim clamped at `r_o`. Not modelled: the bending of a thin
+/// ring's rim between its supports, a deformation of the whole rim that Chen and Shao 2013
+/// (Mech. Mach. Theory 69:1-12) add as a separate spring; a rigidly held ring has none.
+pub fn ring_foundation_ratio(root_radius_m: f64, rim_outer_radius_m: f64) -> f64 {
+    (rim_outer_radius_m / root_radius_m).clamp(SAINSOT_H_FI_MIN, SAINSOT_H_FI_MAX)
+}
+
 /// Evaluates `L*, M*, P*, Q*` for `h_fi = r_f / r_int` and `theta_f` (rad).
 pub fn sainsot_coefficients(h_fi: f64, theta_f: f64) -> [f64; 4] {
     SAINSOT.map(|[a, b, c, d, e, f]| {
@@ -185,7 +213,8 @@ pub struct ToothTable {
 }
 
 impl ToothTable {
-    /// Builds the table for a tooth profile, material constants, bore radius and section.
+    /// Builds the table for a tooth profile, material constants, bore radius (the rim's outer
+    /// radius for a ring's tooth) and section.
     pub fn new(
         profile: &ToothProfile,
         youngs_modulus_pa: f64,
@@ -196,10 +225,17 @@ impl ToothTable {
     ) -> ToothTable {
         let (nodes, weights) = gauss_legendre(quadrature.order);
         let (x0, _) = profile.root_point();
+        let internal = profile.internal;
         let mut acc = [0.0; 4];
         let integrand = |x: f64, h: f64, dx: f64, acc: &mut [f64; 4], w: f64| {
             let t = section.thickness(h);
-            let u = x - x0;
+            // A ring's tooth runs from its root (outside) inward: the distance from the root is
+            // `x0 - x` and the measure `-dx` (the radius falls from root to tip).
+            let (u, dx) = if internal {
+                (x0 - x, -dx)
+            } else {
+                (x - x0, dx)
+            };
             let inv_i = 12.0 / (t * t * t);
             acc[0] += w * inv_i * dx;
             acc[1] += w * inv_i * u * dx;
@@ -246,13 +282,18 @@ impl ToothTable {
         }
         let r_f = profile.root_radius_m;
         let theta_f = profile.root_half_angle_rad;
+        let h_fi = if internal {
+            ring_foundation_ratio(r_f, bore_radius_m)
+        } else {
+            r_f / bore_radius_m
+        };
         ToothTable {
             profile: profile.clone(),
             section,
             x0,
             youngs_modulus_pa,
             shear_modulus_pa,
-            foundation: sainsot_coefficients(r_f / bore_radius_m, theta_f),
+            foundation: sainsot_coefficients(h_fi, theta_f),
             root_radius_m: r_f,
             root_arc_m: 2.0 * r_f * theta_f,
             radii,
@@ -265,13 +306,15 @@ impl ToothTable {
     /// Compliance terms (times face width) for contact at radius `r_c` on the involute.
     pub fn compliance(&self, contact_radius_m: f64) -> ToothCompliance {
         let p = &self.profile;
+        if p.internal {
+            return self.internal_compliance(contact_radius_m);
+        }
         let r_c =
             contact_radius_m.clamp(self.radii[0], *self.radii.last().unwrap_or(&p.tip_radius_m));
         let (x_c, h_c, _) = p.involute_point(r_c);
         let phi_c = (p.base_radius_m / r_c).min(1.0).acos();
         let psi_c = p.half_angle_involute(r_c);
         let a1 = phi_c - psi_c;
-        let (s, c) = a1.sin_cos();
         // Moments up to r_c: cumulative to the panel start plus the partial panel.
         let k = match self.radii.binary_search_by(|r| r.total_cmp(&r_c)) {
             Ok(i) => i.min(self.radii.len() - 1),
@@ -294,12 +337,60 @@ impl ToothTable {
             }
         }
         let u_c = x_c - self.x0;
+        self.terms(m, u_c, h_c, a1, x_c - h_c * a1.tan() - self.root_radius_m)
+    }
+
+    /// [`Self::compliance`] of a ring's tooth: the panels run from the root circle (outside)
+    /// in to the tip circle, the distance from the root is `x0 - x`, the load angle is
+    /// `a1 = phi_c + psi_c` (the tooth force has the component `sin a1` along the centreline
+    /// toward the root, so it compresses the tooth as on an external gear, and `cos a1` across
+    /// it) and the line of action crosses the centreline at `x_c + h_c tan a1`, so
+    /// `u_f = r_f - x_c - h_c tan a1`. With those the bending moment at distance `u` from the
+    /// root is `(u_c - u) cos a1 - h_c sin a1`, the external tooth's form.
+    fn internal_compliance(&self, contact_radius_m: f64) -> ToothCompliance {
+        let p = &self.profile;
+        let root = self.radii[0];
+        let tip = *self.radii.last().unwrap_or(&p.tip_radius_m);
+        let r_c = contact_radius_m.clamp(tip, root);
+        let (x_c, h_c, _) = p.involute_point(r_c);
+        let phi_c = (p.base_radius_m / r_c).min(1.0).acos();
+        let psi_c = p.half_angle_involute(r_c);
+        let a1 = phi_c + psi_c;
+        // The radii fall from the root: the last panel boundary at or outside r_c.
+        let k = self
+            .radii
+            .partition_point(|&r| r >= r_c)
+            .saturating_sub(1)
+            .min(self.radii.len() - 1);
+        let mut m = self.cumulative[k];
+        let a = self.radii[k];
+        if r_c < a {
+            let half = 0.5 * (r_c - a);
+            for (&xi, &wi) in self.nodes.iter().zip(&self.weights) {
+                let (x, h, dxdr) = p.involute_point(a + half * (xi + 1.0));
+                let t = self.section.thickness(h);
+                let u = self.x0 - x;
+                let w = -(wi * half * dxdr);
+                let inv_i = 12.0 / (t * t * t);
+                m[0] += w * inv_i;
+                m[1] += w * inv_i * u;
+                m[2] += w * inv_i * u * u;
+                m[3] += w / t;
+            }
+        }
+        let u_c = self.x0 - x_c;
+        self.terms(m, u_c, h_c, a1, self.root_radius_m - x_c - h_c * a1.tan())
+    }
+
+    /// The four terms from the beam moments `m` up to the contact, the contact's distance from
+    /// the root `u_c` and half-thickness `h_c`, the load angle `a1` and the foundation's `u_f`.
+    fn terms(&self, m: [f64; 4], u_c: f64, h_c: f64, a1: f64, u_f: f64) -> ToothCompliance {
+        let (s, c) = a1.sin_cos();
         let arm = u_c * c - h_c * s;
         let e = self.youngs_modulus_pa;
         let bending = (arm * arm * m[0] - 2.0 * arm * c * m[1] + c * c * m[2]) / e;
         let shear = 1.2 * c * c * m[3] / self.shear_modulus_pa;
         let axial = s * s * m[3] / e;
-        let u_f = x_c - h_c * a1.tan() - self.root_radius_m;
         let ratio = u_f / self.root_arc_m;
         let [l, mm, pp, q] = self.foundation;
         let foundation =

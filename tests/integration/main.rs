@@ -26,6 +26,7 @@ mod helical;
 mod identity;
 mod in_memory;
 mod installed;
+mod internal_mesh;
 mod jobs;
 mod lake_readers;
 mod manufacturing;
