@@ -21,6 +21,7 @@
 //! potential-energy papers do; the body-coupling correction of Xie et al. 2018 (Mech. Syst.
 //! Signal Process. 111:331-347, a few percent lower in double contact) is not applied.
 
+pub mod helix_table;
 pub mod iso6336;
 pub mod load_map;
 pub mod mesh;
@@ -29,6 +30,7 @@ pub mod slices;
 pub mod table;
 pub mod tooth;
 
+pub use helix_table::{HelixContact, HelixRow, HelixTable};
 pub use mesh::{MeshCurve, MeshModel, MeshPoint, MeshSummary, PairState};
 pub use sliced::{
     Helical, SliceLoad, SlicedCurve, SlicedMesh, SlicedPair, SlicedPoint, SlicedSummary,

@@ -152,12 +152,14 @@ fn sliced_mean_transverse(spec: PairSpec) -> f64 {
 
 #[test]
 fn planet_ring_mean_sits_beside_iso_and_above_the_sun_planet_like_iso() {
-    // ISO 6336-1 Method B puts the planet-ring pair (z_n2 infinite, e_a 1.229) 10.3 % above the
+    // ISO 6336-1 Method B puts the planet-ring pair (z_n2 infinite, e_a 1.229) 11.8 % above the
     // sun-planet pair (z_n2 finite, e_a 1.191). gearcm's ratio of the two unmodified transverse
     // means must follow within 8 %: ISO's q' is a regression of FE single stiffness to a few
     // per cent, and the two pairs differ in the terms it fits (curvature of the mate, shifts,
-    // contact ratio). Both gearcm means stand above ISO by the same factor (1.24 for the
-    // sun-planet pair, see validation::helical): that offset is not the internal model's.
+    // contact ratio). Measured (400 slices, 200 positions): planet-ring 1.026e9, sun-planet
+    // 0.968e9 N/m, ratio 1.060 against ISO's 1.118 (-5.2 %); each stands above ISO (1.17 and
+    // 1.24 times), an offset of the transverse-section slices (see validation::helical), not of
+    // the internal model.
     //
     // Beside it (not asserted): the seed's dynamics (Table 5.2, issue 13 point 6) imply a
     // planet-ring mean of about 7.95e8 N/m (16.271 kN over 20.473 um), and ISO gives 8.75e8

@@ -23,6 +23,7 @@ mod fuzz;
 mod geometry;
 mod gfd_load;
 mod helical;
+mod helix_table;
 mod identity;
 mod in_memory;
 mod installed;
