@@ -4,10 +4,17 @@
 //!
 //! Run: `cargo bench --bench stiffness`. Target (issue 2): under 5 ms per mesh period on one
 //! core, a revolution (22 mesh periods) in proportion.
+//!
+//! The seed 001 herringbone sun-planet pair (issue 12): 2 x 100 slices, one mesh period at
+//! 1,000 positions, unmodified (`seed001-sun-planet-unmodified.toml`, parallel springs) and with
+//! Table 3.2's compound modification and load sharing at 510 N m (`seed001-sun-planet.toml`),
+//! the slice tables built outside the loop. Targets: under 20 ms and under 100 ms, quoted as
+//! ratios to "mesh period, 1000 positions (tables built)" of the same run.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gearcm::geometry::{Member, PairGeometry, examples::seed_000_pair};
-use gearcm::stiffness::{MeshModel, Quadrature};
+use gearcm::io::config::load_gear_file;
+use gearcm::stiffness::{MeshModel, Quadrature, SlicedMesh};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -39,5 +46,30 @@ fn bench(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench);
+/// The sliced mesh of a seed 001 gear file with 100 slices per helix.
+fn herringbone(name: &str) -> SlicedMesh {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("datasets/gears")
+        .join(name);
+    let spec = load_gear_file(&path).expect("seed 001 gear file").spec;
+    let (pair, _) = PairGeometry::new(spec).expect("valid seed 001 pair");
+    SlicedMesh::for_pair(pair, Some(100), Quadrature::default()).expect("valid slicing")
+}
+
+fn bench_herringbone(c: &mut Criterion) {
+    let plain = herringbone("seed001-sun-planet-unmodified.toml");
+    let load = plain.load_from_torque(510.0);
+    c.bench_function(
+        "herringbone 2 x 100 slices, mesh period, 1000 positions, unmodified",
+        |b| b.iter(|| plain.mesh_cycle(black_box(1000), load).unwrap()),
+    );
+    let compound = herringbone("seed001-sun-planet.toml");
+    let load = compound.load_from_torque(510.0);
+    c.bench_function(
+        "herringbone 2 x 100 slices, mesh period, 1000 positions, compound + load sharing",
+        |b| b.iter(|| compound.mesh_cycle(black_box(1000), load).unwrap()),
+    );
+}
+
+criterion_group!(benches, bench, bench_herringbone);
 criterion_main!(benches);
