@@ -211,3 +211,63 @@ fn stiffness_cli_computes_the_planet_ring_pair() {
     let r_b1 = h.m_t * 41.0 * h.alpha_t.cos() / 2.0 * 1e-3;
     assert!((f("load_n") / (100.0 / (r_b1 * h.beta_b.cos())) - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn the_transverse_slices_stand_above_the_normal_section_that_iso_describes() {
+    // Why the unmodified seed pair's transverse mean is 1.24 x ISO 6336-1 (issue 12 point 5):
+    // ISO's q' treats a helical tooth as the virtual spur tooth of the normal section
+    // (z_n = z / (cos^2 beta_b cos beta), m_n, alpha_n), while gearcm's slices are transverse
+    // sections, whose tooth is 1/cos beta = 1.18 times thicker at the same height and so
+    // stiffer in bending, shear and foundation.
+    //
+    // (a) gearcm's own spur model on that virtual pair (z_n 67.3/62.7 rounded to 67/63,
+    //     b 48 mm, the seed pair's shifts, h_fi and material) meets ISO's single stiffness
+    //     c' b within 10 %, the spread of the spur ISO panel (validation::iso: 0.90..1.06;
+    //     measured 0.95);
+    // (b) scaled to the helical pair by contact-line length (virtual mean per unit contact
+    //     length, k_v / (e_an b), times the helical pair's mean contact length b e_a / cos b_b,
+    //     times cos^2 b_b for the transverse direction) it lands inside ISO's -25/+10 % band
+    //     (measured 0.91 x ISO), where the transverse slices give 1.24 x.
+    let base = unmodified(seed("seed001-sun-planet-unmodified.toml"));
+    let (helical, _) = PairGeometry::new(base.clone()).unwrap();
+    let iso_helical = iso6336::method_b_helical(&helical).mesh_n_per_m;
+    let bb = helical.helix().unwrap().base_helix_angle_rad;
+    let e_a = helical.contact_ratio;
+    let sliced = sliced_mean_transverse(base.clone());
+    let mut virtual_spur = base;
+    virtual_spur.helix = None;
+    virtual_spur.pinion.teeth = 67;
+    virtual_spur.gear.teeth = 63;
+    virtual_spur.face_width_m = 48e-3;
+    // The bodies keep the helical pair's root-to-bore ratio h_fi (Sainsot's foundation depends
+    // on it strongly: the seed's bores on the larger virtual gears would soften them by 17 %).
+    for (v, h) in [
+        (&mut virtual_spur.pinion, &helical.pinion),
+        (&mut virtual_spur.gear, &helical.gear),
+    ] {
+        let r_f = 1.5e-3 * (v.teeth as f64 / 2.0 - (1.25 - v.shift_coeff));
+        v.bore_radius_m = r_f * h.bore_radius_m / h.root_radius_m;
+    }
+    let (spur, _) = PairGeometry::new(virtual_spur).unwrap();
+    let iso_spur = iso6336::method_b(&spur);
+    let e_an = spur.contact_ratio;
+    let model = gearcm::stiffness::MeshModel::new(spur, Quadrature::default());
+    let single = model
+        .single_pair_curve(401)
+        .iter()
+        .map(|p| p.stiffness_n_per_m)
+        .fold(0.0, f64::max);
+    assert!(
+        (single / iso_spur.single_n_per_m - 1.0).abs() < 0.10,
+        "{single:.4e} vs {:.4e}",
+        iso_spur.single_n_per_m
+    );
+    let k_v = model.mesh_cycle(400, 1e4).unwrap().summary().mean_n_per_m;
+    let estimate = k_v / e_an * e_a / bb.cos() * bb.cos().powi(2);
+    let (normal_section, transverse) = (estimate / iso_helical, sliced / iso_helical);
+    assert!(
+        (0.75..1.10).contains(&normal_section),
+        "normal-section estimate {normal_section:.3} x ISO"
+    );
+    assert!(transverse > 1.2, "transverse slices {transverse:.3} x ISO");
+}
