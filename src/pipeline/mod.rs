@@ -9,6 +9,7 @@
 //! sweep -> points -> logs + labels           io::sweep::load_sweep, generate::generate
 //! gear pair -> stiffness curve               stiffness::mesh_stiffness
 //! system file -> train -> modes, phasing     train::train_modes, train::phasing_json
+//! herringbone pair -> Tables 4.2-4.9          herringbone::herringbone_study
 //! logs -> windows -> features                extract::extract_files / extract_log (windows, tacho)
 //! features -> baseline                       baseline::model_baseline (simulated in memory)
 //! logs or features + baseline -> verdicts    compare::compare_inputs, compare::verdicts
@@ -26,6 +27,7 @@ pub mod detection;
 pub mod extract;
 pub mod flag_table;
 pub mod generate;
+pub mod herringbone;
 pub mod inputs;
 pub mod labels;
 mod log_thread;

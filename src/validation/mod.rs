@@ -45,6 +45,9 @@ pub mod manufacturing {}
 #[doc = include_str!("helical.md")]
 pub mod helical {}
 
+#[doc = include_str!("herringbone.md")]
+pub mod herringbone {}
+
 #[doc = include_str!("scale_out.md")]
 pub mod scale_out {}
 

@@ -24,6 +24,7 @@ mod geometry;
 mod gfd_load;
 mod helical;
 mod helix_table;
+mod herringbone_study;
 mod identity;
 mod in_memory;
 mod installed;

@@ -143,6 +143,14 @@ fn star_modes_chapter_is_the_output_of_modes_and_phasing() {
 }
 
 #[test]
+fn herringbone_chapter_is_the_output_of_study_herringbone() {
+    check_study(
+        "herringbone",
+        "study herringbone --positions 200 --slices 200",
+    );
+}
+
+#[test]
 fn dynamics_chapter_is_the_output_of_study_dynamics() {
     check_study("dynamics", "study dynamics");
 }

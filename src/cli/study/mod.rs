@@ -1,7 +1,9 @@
 //! `gearcm study`: seed 000's profile-shift study beside its Tables 3 and 4 and ISO 6336, the
-//! ISO panel, seed 000's Table 2 (DTE) and the detection study.
+//! ISO panel, seed 000's Table 2 (DTE), the detection study, the manufacturing classes and seed
+//! 001's herringbone stiffness tables.
 
 mod detection;
+mod herringbone;
 mod manufacturing;
 
 use std::path::PathBuf;
@@ -24,15 +26,23 @@ use super::{CliResult, print_json};
 /// Arguments of `gearcm study`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --scale 0.5 --json\n  gearcm study detection --load-pct 20 100 --condition load\n  gearcm study detection --accuracy-grade 7 --scale 0.5\n  gearcm study manufacturing"
+    after_help = "Examples:\n  gearcm study shift --gear datasets/gears/spur-22-133.toml\n  gearcm study iso\n  gearcm study detection --scale 0.5 --json\n  gearcm study detection --load-pct 20 100 --condition load\n  gearcm study detection --accuracy-grade 7 --scale 0.5\n  gearcm study manufacturing\n  gearcm study herringbone --positions 200 --slices 50\n  gearcm study herringbone --json"
 )]
 pub struct Args {
     /// Which study.
     #[arg(value_enum)]
     pub study: Study,
-    /// Gear pair file (seed 000 Table 1 pair for the published comparison).
-    #[arg(long, default_value = "datasets/gears/spur-22-133.toml")]
+    /// Gear pair file (seed 000 Table 1 pair for the published comparison; `herringbone`
+    /// takes seed 001's sun-planet pair, `datasets/gears/seed001-sun-planet-unmodified.toml`,
+    /// unless another herringbone file is given).
+    #[arg(long, default_value = DEFAULT_GEAR)]
     pub gear: PathBuf,
+    /// `herringbone`: slices per helix (2..10000).
+    #[arg(long, default_value_t = 100)]
+    pub slices: usize,
+    /// `herringbone`: sun torque (N m) of the rows that do not set one (Table 4.1: 510).
+    #[arg(long, default_value_t = crate::pipeline::herringbone::STUDY_TORQUE_NM)]
+    pub torque_nm: f64,
     /// Positions per mesh period.
     #[arg(long, default_value_t = 1000)]
     pub positions: usize,
@@ -76,7 +86,15 @@ pub enum Study {
     Detection,
     /// ISO 1328-1:2013 tolerances by class and the sidebands units of classes 5 to 9 add.
     Manufacturing,
+    /// Seed 001 Tables 4.2-4.9: groove, relief, lead and torque against the sliced mesh.
+    Herringbone,
 }
+
+/// `--gear` when not given.
+const DEFAULT_GEAR: &str = "datasets/gears/spur-22-133.toml";
+
+/// The herringbone study's pair when `--gear` is not given.
+const HERRINGBONE_GEAR: &str = "datasets/gears/seed001-sun-planet-unmodified.toml";
 
 /// One case of the study and seed 000's published values (mean x1e9 N/m, std x1e8 N/m).
 struct Case {
@@ -197,6 +215,19 @@ pub(crate) fn run(args: &Args, json_out: bool) -> CliResult<i32> {
     match args.study {
         Study::Iso => return iso_panel(args, json_out),
         Study::Manufacturing => return manufacturing::run(&args.scenario, json_out),
+        Study::Herringbone => {
+            let gear = if args.gear == std::path::Path::new(DEFAULT_GEAR) {
+                std::path::Path::new(HERRINGBONE_GEAR)
+            } else {
+                args.gear.as_path()
+            };
+            let options = crate::pipeline::herringbone::HerringboneOptions {
+                slices_per_helix: args.slices,
+                positions: args.positions,
+                torque_nm: args.torque_nm,
+            };
+            return herringbone::run(gear, options, json_out);
+        }
         Study::Dynamics => return dynamics_table(args, json_out),
         Study::Detection => {
             let loads = match args.load_pct.as_deref() {
