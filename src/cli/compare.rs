@@ -3,10 +3,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use serde_json::json;
 
-use crate::flags::{CompareOptions, Level, LogVerdict, Persistence, Thresholds};
+use crate::flags::{CompareOptions, Level, LogVerdict, Persistence};
+use crate::pipeline::judge::compare_options;
 use crate::io::baseline_file::read_baseline;
 use crate::pipeline::compare::{compare_inputs, is_table};
 use crate::pipeline::flag_table::flag_table;
@@ -73,29 +74,8 @@ pub enum FailOn {
 
 /// Options from the arguments, checked.
 fn options(args: &Args) -> CliResult<CompareOptions> {
-    let mut o = CompareOptions::default();
-    let alert_z = args.alert_z.unwrap_or(Thresholds::default().alert);
-    let danger_z = args.danger_z.unwrap_or(Thresholds::default().danger);
-    if !(alert_z.is_finite() && alert_z > 0.0 && danger_z > alert_z) {
-        bail!(
-            "--alert-z {alert_z} --danger-z {danger_z}: thresholds must be positive with danger above alert"
-        );
-    }
-    o.use_calibration = args.alert_z.is_none() && args.danger_z.is_none();
-    if args.persist_k == 0 || args.persist_n < args.persist_k {
-        bail!(
-            "--persist-k {} --persist-n {}: need 1 <= k <= n",
-            args.persist_k,
-            args.persist_n
-        );
-    }
-    o.thresholds.alert = alert_z;
-    o.thresholds.danger = danger_z;
-    o.persistence = Persistence {
-        k: args.persist_k,
-        n: args.persist_n,
-    };
-    Ok(o)
+    compare_options(args.alert_z, args.danger_z, args.persist_k, args.persist_n)
+        .map_err(anyhow::Error::msg)
 }
 
 /// Exit code for `--fail-on`.

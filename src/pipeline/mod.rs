@@ -13,6 +13,7 @@
 //! logs -> windows -> features                extract::extract_files / extract_log (windows, tacho)
 //! features -> baseline                       baseline::model_baseline (simulated in memory)
 //! logs or features + baseline -> verdicts    compare::compare_inputs, compare::verdicts
+//! one log + baseline -> rows and verdict      judge::judge_file (the service's unit of work)
 //! verdicts -> report and analysis logs       report::report_data, write_report, write_analysis_logs;
 //!                                            flag_table::flag_table
 //! ```
@@ -29,6 +30,7 @@ pub mod flag_table;
 pub mod generate;
 pub mod herringbone;
 pub mod inputs;
+pub mod judge;
 pub mod labels;
 mod log_thread;
 pub mod manufacturing;
