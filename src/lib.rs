@@ -6,7 +6,8 @@
 //! geometry -> stiffness -> dynamics -> signal -> spectrum -> features -> baseline -> flags -> report
 //! ```
 //!
-//! `io` (TOML configs, CSV, Parquet, MCAP) and `cli` sit at the edges. Everything inside the
+//! `io` (TOML configs, CSV, Parquet, MCAP), `cli` and [`serve`] (the service: sources, lake sink,
+//! HTTP) sit at the edges. Everything inside the
 //! numeric modules is SI (m, kg, s, N, N/m, rad, Hz); configuration files use engineering units
 //! with a unit suffix on each key (`module_mm`, `speed_rpm`); [`units`] converts between the two.
 //! [`range`] holds the input checks (finite, positive, within a range) the numeric stages share.
@@ -78,6 +79,7 @@ pub mod units;
 
 pub mod io;
 pub mod pipeline;
+pub mod serve;
 
 pub mod validation;
 

@@ -21,6 +21,7 @@ mod merge;
 mod modes;
 mod phasing;
 mod report;
+mod serve;
 mod shard;
 mod signals;
 mod simulate;
@@ -105,6 +106,8 @@ enum Command {
     Modes(modes::Args),
     /// Mesh phases of a train's planets (system file with gear files).
     Phasing(phasing::Args),
+    /// Run the condition-monitoring service: watch an inbox, keep verdicts current, write the lake, answer on HTTP.
+    Serve(serve::Args),
 }
 
 /// An error for the user: the message names the file and the value.
@@ -135,7 +138,10 @@ pub fn main() -> ExitCode {
         errln!("error: --threads {threads}: {e}");
         return ExitCode::from(2);
     }
-    if let Err(e) = signals::install() {
+    // The service handles its own signals (drain on the first, reload on SIGHUP).
+    if !matches!(cli.command, Command::Serve(_))
+        && let Err(e) = signals::install()
+    {
         // Without the handler an interrupt may leave temporaries; the command still runs.
         tracing::warn!("cannot handle SIGINT/SIGTERM: {e}");
     }
@@ -154,6 +160,7 @@ pub fn main() -> ExitCode {
         Command::Design(args) => design::run(args, cli.json),
         Command::Modes(args) => modes::run(args, cli.json),
         Command::Phasing(args) => phasing::run(args, cli.json),
+        Command::Serve(args) => serve::run(args),
     };
     let code = match result {
         Ok(code) => code,
