@@ -38,6 +38,7 @@ mod no_teeth;
 mod operating;
 mod report;
 mod report_browser;
+mod serve;
 mod shards;
 mod signal;
 mod simulate;
