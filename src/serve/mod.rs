@@ -166,11 +166,12 @@ impl Shared {
             Ok(b) => {
                 let json = b.json();
                 *self.baselines.write().unwrap_or_else(|e| e.into_inner()) = b;
-                self.state()
-                    .problems
-                    .retain(|_, p| p.kind != "no_baseline");
+                self.state().problems.retain(|_, p| p.kind != "no_baseline");
                 self.rescan.store(true, Ordering::SeqCst);
-                self.metrics.baseline_reloads.get_or_create(&outcome("ok")).inc();
+                self.metrics
+                    .baseline_reloads
+                    .get_or_create(&outcome("ok"))
+                    .inc();
                 tracing::info!("baselines reloaded");
                 Ok(json)
             }
@@ -221,7 +222,10 @@ fn check_lake(lake: &std::path::Path) -> Result<(), ServeError> {
 /// Starts the service and runs it until SIGTERM or SIGINT; `announce` is called once with the
 /// bound address (the CLI prints it). Returns when it has drained (or the shutdown timeout
 /// passed): the exit code.
-pub fn run(config: ServeConfig, announce: impl FnOnce(std::net::SocketAddr)) -> Result<i32, ServeError> {
+pub fn run(
+    config: ServeConfig,
+    announce: impl FnOnce(std::net::SocketAddr),
+) -> Result<i32, ServeError> {
     if !config.inbox.is_dir() {
         return Err(ServeError::Inbox {
             path: config.inbox.display().to_string(),
@@ -247,6 +251,16 @@ pub fn run(config: ServeConfig, announce: impl FnOnce(std::net::SocketAddr)) -> 
         addr: config.listen.to_string(),
         source,
     })?;
+    let claimed = checkpoint
+        .records()
+        .iter()
+        .filter(|r| r.state == InputState::Claimed)
+        .count();
+    if claimed > 0 {
+        tracing::info!(
+            "{claimed} input(s) claimed by a run that stopped before finishing them: analysed again under their names"
+        );
+    }
     let (files, _, flag_rows) = checkpoint.totals();
     let metrics = Metrics::new(files, flag_rows);
     let mut state = ServiceState::default();
@@ -295,11 +309,15 @@ pub fn run(config: ServeConfig, announce: impl FnOnce(std::net::SocketAddr)) -> 
         );
     }
     let mut inbox = inbox::Inbox::new(&config.inbox, config.poll_interval, config.settle);
-    shared.sources.lock().unwrap_or_else(|e| e.into_inner()).push(serde_json::json!({
-        "kind": inbox.kind(),
-        "path": config.inbox.display().to_string(),
-        "watching": inbox.watching(),
-    }));
+    shared
+        .sources
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(serde_json::json!({
+            "kind": inbox.kind(),
+            "path": config.inbox.display().to_string(),
+            "watching": inbox.watching(),
+        }));
     let source_thread = std::thread::Builder::new()
         .name("gearcm-serve-inbox".into())
         .spawn(move || inbox.run(&intake))
