@@ -7,10 +7,10 @@ use anyhow::Context;
 use serde_json::json;
 
 use crate::flags::{CompareOptions, Level, LogVerdict, Persistence};
-use crate::pipeline::judge::compare_options;
 use crate::io::baseline_file::read_baseline;
 use crate::pipeline::compare::{compare_inputs, is_table};
 use crate::pipeline::flag_table::flag_table;
+use crate::pipeline::judge::compare_options;
 use crate::pipeline::report::write_analysis_logs;
 
 use super::common::{

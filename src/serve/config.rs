@@ -254,8 +254,7 @@ impl ServeConfig {
         let listen: SocketAddr = listen_text.parse().map_err(|_| ConfigError::Value {
             key: "listen".into(),
             value: listen_text.clone(),
-            expected: "an address and port such as 127.0.0.1:8080 (port 0: any free port)"
-                .into(),
+            expected: "an address and port such as 127.0.0.1:8080 (port 0: any free port)".into(),
         })?;
         let poll_interval = seconds("poll_interval_s", c.poll_interval_s.unwrap_or(1.0), 3600.0)?;
         if poll_interval.is_zero() {

@@ -118,7 +118,11 @@ async fn openapi() -> Response {
 async fn readyz(State(s): State<Arc<Shared>>) -> Response {
     let reasons = s.not_ready();
     if reasons.is_empty() {
-        (StatusCode::OK, Json(json!({ "ready": true, "reasons": [] }))).into_response()
+        (
+            StatusCode::OK,
+            Json(json!({ "ready": true, "reasons": [] })),
+        )
+            .into_response()
     } else {
         (
             StatusCode::SERVICE_UNAVAILABLE,
@@ -217,7 +221,9 @@ async fn verdicts(
 async fn report(State(s): State<Arc<Shared>>, Path(asset): Path<String>) -> Response {
     let report = tokio::task::spawn_blocking(move || asset_report(&s, &asset)).await;
     match report {
-        Ok(Ok(html)) => ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], html).into_response(),
+        Ok(Ok(html)) => {
+            ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], html).into_response()
+        }
         Ok(Err(NoReport::UnknownAsset(e))) => {
             (StatusCode::NOT_FOUND, Json(json!({ "error": e }))).into_response()
         }
@@ -234,7 +240,11 @@ async fn report(State(s): State<Arc<Shared>>, Path(asset): Path<String>) -> Resp
 
 async fn reload(State(s): State<Arc<Shared>>) -> Response {
     match s.reload_baselines() {
-        Ok(b) => (StatusCode::OK, Json(json!({ "reloaded": true, "baselines": b }))).into_response(),
+        Ok(b) => (
+            StatusCode::OK,
+            Json(json!({ "reloaded": true, "baselines": b })),
+        )
+            .into_response(),
         Err(e) => (
             StatusCode::UNPROCESSABLE_ENTITY,
             Json(json!({ "reloaded": false, "error": e })),

@@ -177,7 +177,10 @@ impl Inbox {
                 return;
             }
             if rel.ends_with(".part") {
-                pending.insert(rel.clone(), problem(rel, "part", "being written (a .part file)"));
+                pending.insert(
+                    rel.clone(),
+                    problem(rel, "part", "being written (a .part file)"),
+                );
                 continue;
             }
             if !is_log(path) {
@@ -196,7 +199,11 @@ impl Inbox {
             if age < self.settle {
                 pending.insert(
                     rel.clone(),
-                    problem(rel, "growing", "changed less than settle_s ago: still being written?"),
+                    problem(
+                        rel,
+                        "growing",
+                        "changed less than settle_s ago: still being written?",
+                    ),
                 );
                 continue;
             }
@@ -209,7 +216,11 @@ impl Inbox {
         self.seen.retain(|r, _| present.contains(r));
         for reason in ["part", "growing"] {
             let n = pending.values().filter(|p| p.kind == reason).count();
-            shared.metrics.inputs_pending.get_or_create(&reason_label(reason)).set(n as i64);
+            shared
+                .metrics
+                .inputs_pending
+                .get_or_create(&reason_label(reason))
+                .set(n as i64);
         }
         let mut state = shared.state();
         state.problems.retain(|f, _| present.contains(f));
@@ -229,7 +240,11 @@ impl Inbox {
         let shared = intake.shared();
         let is_mcap = !is_csv_path(path);
         if is_mcap && !has_mcap_footer(path) {
-            shared.metrics.files_dropped.get_or_create(&reason_label("truncated_mcap")).inc();
+            shared
+                .metrics
+                .files_dropped
+                .get_or_create(&reason_label("truncated_mcap"))
+                .inc();
             shared.note_problem(problem(
                 rel,
                 "truncated_mcap",
@@ -253,7 +268,11 @@ impl Inbox {
             match r.state {
                 InputState::Done => {
                     if r.file != rel {
-                        shared.metrics.files_dropped.get_or_create(&reason_label("duplicate")).inc();
+                        shared
+                            .metrics
+                            .files_dropped
+                            .get_or_create(&reason_label("duplicate"))
+                            .inc();
                         shared.note_problem(problem(
                             rel,
                             "duplicate",
@@ -270,13 +289,25 @@ impl Inbox {
             }
         }
         if !shared.claim_in_flight(&content) {
-            shared.metrics.files_dropped.get_or_create(&reason_label("duplicate")).inc();
-            shared.note_problem(problem(rel, "duplicate", "the same content as a file being analysed"));
+            shared
+                .metrics
+                .files_dropped
+                .get_or_create(&reason_label("duplicate"))
+                .inc();
+            shared.note_problem(problem(
+                rel,
+                "duplicate",
+                "the same content as a file being analysed",
+            ));
             return Some(Seen::Handled);
         }
         if shared.baselines().for_asset(&asset_claimed).is_none() {
             shared.release_in_flight(&content);
-            shared.metrics.files_dropped.get_or_create(&reason_label("no_baseline")).inc();
+            shared
+                .metrics
+                .files_dropped
+                .get_or_create(&reason_label("no_baseline"))
+                .inc();
             shared.note_problem(problem(
                 rel,
                 "no_baseline",

@@ -33,7 +33,9 @@ pub fn asset_report(shared: &Shared, asset: &str) -> Result<String, NoReport> {
         entries.iter().skip(skip).map(|e| e.file.clone()).collect()
     };
     let Some(loaded) = shared.baselines().for_asset(asset).cloned() else {
-        return Err(NoReport::Unavailable(format!("asset `{asset}` has no baseline")));
+        return Err(NoReport::Unavailable(format!(
+            "asset `{asset}` has no baseline"
+        )));
     };
     let options = shared.config.options.clone();
     let mut compared = Compared {
@@ -44,7 +46,14 @@ pub fn asset_report(shared: &Shared, asset: &str) -> Result<String, NoReport> {
     };
     for file in &files {
         let path = shared.config.inbox.join(file);
-        match judge_file(&path, file, asset, &shared.config.settings, &loaded.baseline, &options) {
+        match judge_file(
+            &path,
+            file,
+            asset,
+            &shared.config.settings,
+            &loaded.baseline,
+            &options,
+        ) {
             Ok(j) => {
                 compared.verdicts.push(j.verdict);
                 compared.plots.extend(j.plots);

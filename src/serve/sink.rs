@@ -19,7 +19,9 @@ use std::path::Path;
 
 use crate::features::FeatureRow;
 use crate::flags::{CompareOptions, LogVerdict};
-use crate::io::lake::{FEATURES, ROWS_PER_PART, date_partition, feature_part_table, partition_value};
+use crate::io::lake::{
+    FEATURES, ROWS_PER_PART, date_partition, feature_part_table, partition_value,
+};
 use crate::io::table::{Column, Table, TableError};
 use crate::pipeline::flag_table::flag_table;
 
@@ -97,7 +99,10 @@ pub fn write_input(
     for (date, rs) in &by_date {
         let owned: Vec<FeatureRow> = rs.iter().map(|r| (*r).clone()).collect();
         for (k, chunk) in owned.chunks(ROWS_PER_PART).enumerate() {
-            let rel = format!("{FEATURES}/{asset_dir}/date={date}/{}", part_name(content, k));
+            let rel = format!(
+                "{FEATURES}/{asset_dir}/date={date}/{}",
+                part_name(content, k)
+            );
             write_dirs(lake, &rel)?;
             feature_part_table(chunk).write(&lake.join(&rel))?;
             parts.push(rel);
@@ -127,7 +132,10 @@ pub fn write_input(
     table.push("window_start_utc_us", Column::OptI64(starts.clone()));
     let mut by_date: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     for &i in &windows {
-        by_date.entry(date_partition(starts[i])).or_default().push(i);
+        by_date
+            .entry(date_partition(starts[i]))
+            .or_default()
+            .push(i);
     }
     for (date, idx) in &by_date {
         for (k, chunk) in idx.chunks(ROWS_PER_PART).enumerate() {
@@ -169,7 +177,10 @@ pub fn remove_stale_temporaries(lake: &Path) -> usize {
             let name = entry.file_name().to_string_lossy().into_owned();
             if path.is_dir() {
                 stack.push(path);
-            } else if name.starts_with('.') && name.ends_with(".tmp") && std::fs::remove_file(&path).is_ok() {
+            } else if name.starts_with('.')
+                && name.ends_with(".tmp")
+                && std::fs::remove_file(&path).is_ok()
+            {
                 removed += 1;
             }
         }

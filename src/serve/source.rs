@@ -111,7 +111,10 @@ mod tests {
         // b00361a3 96177a9c b410ff61 f20015ad; the id is its first 128 bits.
         let path = std::env::temp_dir().join(format!("gearcm-content-id-{}", std::process::id()));
         std::fs::write(&path, b"abc").unwrap();
-        assert_eq!(content_id(&path).unwrap(), "ba7816bf8f01cfea414140de5dae2223");
+        assert_eq!(
+            content_id(&path).unwrap(),
+            "ba7816bf8f01cfea414140de5dae2223"
+        );
         std::fs::remove_file(&path).unwrap();
     }
 }

@@ -146,9 +146,15 @@ mod tests {
     fn health_words_follow_ne_107() {
         // The mapping of issue 17 (NAMUR NE 107 status signals as the OPC UA health word).
         assert_eq!(health_word("ok", "healthy", true), "Normal");
-        assert_eq!(health_word("alert", "root_crack", true), "Maintenance required");
+        assert_eq!(
+            health_word("alert", "root_crack", true),
+            "Maintenance required"
+        );
         assert_eq!(health_word("danger", "broken_tooth", true), "Failure");
-        assert_eq!(health_word("alert", "modification_deviation", true), "Out of specification");
+        assert_eq!(
+            health_word("alert", "modification_deviation", true),
+            "Out of specification"
+        );
         assert_eq!(health_word("alert", "unanalysed", false), "Check function");
     }
 }

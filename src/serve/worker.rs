@@ -31,7 +31,12 @@ pub fn run(shared: Arc<Shared>, queue: JobQueue) {
                     process(&shared, &job)
                 }));
                 if done.is_err() {
-                    fail(&shared, &job, "failed", "the reader panicked on this log".into());
+                    fail(
+                        &shared,
+                        &job,
+                        "failed",
+                        "the reader panicked on this log".into(),
+                    );
                 }
                 shared.release_in_flight(&job.content);
                 shared.metrics.backlog_files.dec();
