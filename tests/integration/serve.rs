@@ -261,12 +261,15 @@ fn http(addr: &str, method: &str, path: &str) -> Response {
     }
 }
 
+/// A lake row's key: asset, file, channel and the bits of the window start.
+type Key = (String, String, String, u64);
+
+/// A row: its cells by column name.
+type Row = Vec<(String, Cell)>;
+
 /// The rows of every part under `lake/dataset`, keyed by (asset, file, channel, window start
 /// bits); panics on a key seen twice.
-fn lake_rows(
-    lake: &Path,
-    dataset: &str,
-) -> BTreeMap<(String, String, String, u64), Vec<(String, Cell)>> {
+fn lake_rows(lake: &Path, dataset: &str) -> BTreeMap<Key, Row> {
     let mut out = BTreeMap::new();
     let top = lake.join(dataset);
     if !top.exists() {
