@@ -28,7 +28,7 @@ pub struct Args {
     /// A TOML file of settings (keys as the flags with `_`: inbox, lake, baseline, listen,
     /// poll_interval_s, settle_s, shutdown_timeout_s, queue_files, workers, window_s,
     /// sample_rate_hz, shaft_hz, gear, alert_z, danger_z, persist_k, persist_n, and a
-    /// [baselines] table of per-asset baseline files).
+    /// `[baselines]` table of per-asset baseline files).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// The folder the loggers drop logs into.
