@@ -117,9 +117,10 @@ pub fn write_input(
         );
     }
     let mut table = flag_table(std::slice::from_ref(verdict), options);
-    let (Some(Column::Str(channel)), Some(Column::F64(start))) =
-        (table.column("channel"), table.column("window_start_s"))
-    else {
+    let (Some(Column::Str(channel)), Some(Column::F64(start))) = (
+        table.column("channel"),
+        table.column(FeatureRow::NAMES.window_start_s),
+    ) else {
         unreachable!("the flag table has channel and window_start_s columns");
     };
     let starts: Vec<Option<i64>> = channel
@@ -129,7 +130,10 @@ pub fn write_input(
         .collect();
     // A log with no channel gets one row without a window in the flag table: not a window.
     let windows: Vec<usize> = (0..start.len()).filter(|&i| !start[i].is_nan()).collect();
-    table.push("window_start_utc_us", Column::OptI64(starts.clone()));
+    table.push(
+        FeatureRow::NAMES.window_start_utc_us,
+        Column::OptI64(starts.clone()),
+    );
     let mut by_date: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     for &i in &windows {
         by_date

@@ -109,16 +109,40 @@ fn star_metrics_use_the_healthy_variances() {
     assert!(set.value(&set.records[0], "na4_star_gear").is_nan());
 }
 
+/// `fm4`, `rms` and the kinematics columns of a 22/133 pair, from which the baseline records its
+/// tooth counts (`f_mesh = 22 f_pinion = 133 f_gear`): the diagnosis names a gear only when the
+/// features have tooth counts.
+fn fm4_rms_names() -> Vec<String> {
+    [
+        "fm4",
+        "rms",
+        "mesh_frequency_hz",
+        "shaft_frequency_hz",
+        "gear_shaft_frequency_hz",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+/// A window of [`fm4_rms_names`] at pinion speed `shaft_hz`.
+fn fm4_rms(file: &str, channel: &str, t: f64, shaft_hz: f64, fm4: f64, rms: f64) -> FeatureRecord {
+    let kinematics = [22.0 * shaft_hz, shaft_hz, 22.0 * shaft_hz / 133.0];
+    let mut values = vec![fm4, rms];
+    values.extend(kinematics);
+    record(file, channel, t, shaft_hz, values)
+}
+
 fn healthy_set(windows: usize) -> FeatureSet {
     // fm4 alternating 3.0 / 3.2 (median 3.1, MAD 0.1, sigma 0.148), rms 1.
     let mut set = FeatureSet {
-        names: vec!["fm4".into(), "rms".into()],
+        names: fm4_rms_names(),
         records: Vec::new(),
     };
     for i in 0..windows {
         let fm4 = if i % 2 == 0 { 3.0 } else { 3.2 };
         set.records
-            .push(record("h", "a", i as f64, 25.0, vec![fm4, 1.0]));
+            .push(fm4_rms("h", "a", i as f64, 25.0, fm4, 1.0));
     }
     set
 }
@@ -137,18 +161,18 @@ fn a_persistent_deviation_is_flagged_and_a_lone_spike_is_not() {
     // Scale of fm4: max(1.4826 x 0.1, (q95 - median)/1.645 = 0.1/1.645, 1 % of 3.1) = 0.148.
     // fm4 = 3.1 + 20 x 0.14826 = 6.065 gives z = 20 (danger).
     let mut test = FeatureSet {
-        names: vec!["fm4".into(), "rms".into()],
+        names: fm4_rms_names(),
         records: Vec::new(),
     };
     for i in 0..5 {
         test.records
-            .push(record("crack", "a", i as f64, 25.0, vec![6.065_2, 1.0]));
+            .push(fm4_rms("crack", "a", i as f64, 25.0, 6.065_2, 1.0));
     }
     // One spike in five windows: window score 20 once, 0 elsewhere -> persistent score 0.
     for i in 0..5 {
         let v = if i == 2 { 6.065_2 } else { 3.1 };
         test.records
-            .push(record("spike", "a", i as f64, 25.0, vec![v, 1.0]));
+            .push(fm4_rms("spike", "a", i as f64, 25.0, v, 1.0));
     }
     let v = compare(&test, &b, &o);
     assert_eq!(v.len(), 2);
@@ -172,17 +196,16 @@ fn a_log_that_cannot_be_judged_is_never_ok() {
     .unwrap();
     let o = CompareOptions::default();
     let mut test = FeatureSet {
-        names: vec!["fm4".into(), "rms".into()],
+        names: fm4_rms_names(),
         records: Vec::new(),
     };
     // 60 Hz: no bin within one width of 25 Hz; "b": a channel the baseline does not have;
     // all-NaN features at the baseline's speed.
+    test.records.push(fm4_rms("fast", "a", 0.0, 60.0, 3.1, 1.0));
     test.records
-        .push(record("fast", "a", 0.0, 60.0, vec![3.1, 1.0]));
+        .push(fm4_rms("other", "b", 0.0, 25.0, 3.1, 1.0));
     test.records
-        .push(record("other", "b", 0.0, 25.0, vec![3.1, 1.0]));
-    test.records
-        .push(record("nan", "a", 0.0, 25.0, vec![f64::NAN, f64::NAN]));
+        .push(fm4_rms("nan", "a", 0.0, 25.0, f64::NAN, f64::NAN));
     for v in compare(&test, &b, &o) {
         assert!(!v.analysed, "{}", v.file);
         assert_eq!(v.status, Level::Alert, "{}", v.file);

@@ -303,6 +303,7 @@ const OTHER_QUANTITIES: &[(&str, &str)] = &[
         "a file's order basis in the `gearcm features --json` file summary",
     ),
     ("window_start_s", "a column of the flag table"),
+    ("mean", "a `--mesh-stiffness` level of `gearcm modes`"),
 ];
 
 /// The source files under `dir`, recursively.

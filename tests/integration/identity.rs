@@ -520,7 +520,11 @@ fn outputs_are_byte_identical_to_f5af3a8() {
 /// sha256 of every output, written by the release binary of f5af3a8 (the commit before
 /// issue 11's redesign), except the feature tables (`features/*`, `gfd/*.csv`,
 /// `demo/fleet-features.parquet`), whose layout version 3 adds the operating-point columns
-/// `load`, `load_unit`, `speed_rpm` and `asset_id` and which are hashed from this checkout, with
+/// `load`, `load_unit`, `speed_rpm` and `asset_id`, and the GFD flag tables (`gfd/fA.csv`,
+/// `gfd/fB.csv`), whose `finding` column follows the diagnosis without tooth counts
+/// (`broadband_deviation` / `once_per_revolution` where f5af3a8 said `modification_deviation` /
+/// `unclassified_deviation`, a mesh verdict those features cannot support); these are hashed
+/// from this checkout, with
 /// `GEARCM_IDENTITY_BIN=gearcm-f5af3a8 GEARCM_IDENTITY_PRINT=1 GEARCM_GFD_DIR=<GFD folder>
 /// cargo test --test integration identity:: -- --nocapture`.
 #[rustfmt::skip]
@@ -592,8 +596,8 @@ const REFERENCE: &[(&str, &str)] = &[
     ("gfd/b30hz90.csv", "8dc892beb6960bccc93ed924b56ea41fb2c224e6ec1ee58c217ec7847a300dc1"),
     ("gfd/bA.json", "18dbc335946e35644396e96932c7a7c270377f1506af90a6d5dc51e1e6dc0fdc"),
     ("gfd/bB.json", "85ffe11e2d1004fdf416d82c1098ee82d6ae9cc9682314bed8268bbc45316ae0"),
-    ("gfd/fA.csv", "94423710442fc233443635a749ae1ed2cc87538c253e5661b25c42acdd054c1e"),
-    ("gfd/fB.csv", "21c3d4121bd06ba67ec637a0aa1b0fedabea9b3148be2d04467545f2bd4cd15b"),
+    ("gfd/fA.csv", "990d94e53ebdc1cebce39c2c84367da6cd9487b4b1acd6350fe3e24143510529"),
+    ("gfd/fB.csv", "3e93de9184207aa8dfb876fe51ab4cd3254a492e34ab22608e276ba51b69c619"),
     ("gfd/h30hz0.csv", "16aec7afc98d4c25ede6432bd41dd949c331c9e1b0c1802bf0e81b0d84cd2807"),
     ("gfd/h30hz30.csv", "07ced082aa82686daec3e77061a32de76db09e56edb021edcd88e53ea2e9f242"),
     ("gfd/h30hz60.csv", "fb1f571c7f8522dae427818c8d986639fa609af479e751d54c32c32535afcdb8"),
