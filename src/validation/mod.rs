@@ -13,7 +13,7 @@
 //! ```
 //!
 //! and say in the commit message what moved and why. Chapters without such blocks (`helical`,
-//! `scale_out`) name the tests that assert their figures and the scripts that measured them.
+//! `scale_out`, `serve`) name the tests that assert their figures and the scripts that measured them.
 //!
 //! "Seed 000" is the paper the model starts from: an analytical study of profile-shifted
 //! ("cylindrical") spur gears with a potential-energy mesh stiffness (Hertz, bending, shear,
@@ -50,6 +50,9 @@ pub mod herringbone {}
 
 #[doc = include_str!("scale_out.md")]
 pub mod scale_out {}
+
+#[doc = include_str!("serve.md")]
+pub mod serve {}
 
 #[doc = include_str!("fuzz.md")]
 pub mod fuzz {}
